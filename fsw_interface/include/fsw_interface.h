@@ -8,7 +8,8 @@
  *
  * Units are in the field names: _ns nanoseconds, _m metres, _mps m/s,
  * _mps2 m/s^2, _rad radians, _radps rad/s, _pa pascal. Frames: NED, body FRD.
- * iceoryx2 services: "rotorsim/<run_id>/{sensor,actuator,telemetry,handshake}",
+ * iceoryx2 publish-subscribe services: "rotorsim/<run_id>/{sensor,actuator,telemetry,
+ * handshake_plant,handshake_fsw}"; event services "rotorsim/<run_id>/{wake_fsw,wake_plant}",
  * payload type names as in ROTORSIM_*_TYPE_NAME.
  */
 #ifndef ROTORSIM_FSW_INTERFACE_H
@@ -22,7 +23,7 @@
 extern "C" {
 #endif
 
-#define ROTORSIM_INTERFACE_VERSION 1u
+#define ROTORSIM_INTERFACE_VERSION 2u
 #define ROTORSIM_RUN_ID_CAPACITY 32u
 
 /* SensorFrame.valid_mask bits: set = reading valid this frame. */
@@ -47,11 +48,14 @@ extern "C" {
 #define ROTORSIM_ROLE_PLANT 1u
 #define ROTORSIM_ROLE_FSW 2u
 
+/* Handshake.flags bits */
+#define ROTORSIM_HANDSHAKE_FLAG_END_OF_RUN 0x01u
+
 /* iceoryx2 payload type names */
-#define ROTORSIM_SENSOR_FRAME_TYPE_NAME "rotorsim::SensorFrame::v1"
-#define ROTORSIM_ACTUATOR_COMMAND_TYPE_NAME "rotorsim::ActuatorCommand::v1"
-#define ROTORSIM_FSW_TELEMETRY_TYPE_NAME "rotorsim::FswTelemetry::v1"
-#define ROTORSIM_HANDSHAKE_TYPE_NAME "rotorsim::Handshake::v1"
+#define ROTORSIM_SENSOR_FRAME_TYPE_NAME "rotorsim::SensorFrame::v2"
+#define ROTORSIM_ACTUATOR_COMMAND_TYPE_NAME "rotorsim::ActuatorCommand::v2"
+#define ROTORSIM_FSW_TELEMETRY_TYPE_NAME "rotorsim::FswTelemetry::v2"
+#define ROTORSIM_HANDSHAKE_TYPE_NAME "rotorsim::Handshake::v2"
 
 /* One sample of every sensor, published by the plant every FSW period. */
 typedef struct rotorsim_SensorFrame {
@@ -139,9 +143,25 @@ typedef struct rotorsim_Handshake {
     uint64_t plant_dt_ns;
     uint64_t fsw_period_ns;
     uint64_t actuator_latency_ns;
+    uint64_t peer_timeout_ns;
+    double ground_pressure_pa;
+    double deploy_altitude_m;
+    double deploy_max_dynamic_pressure_pa;
+    double backup_deploy_time_s;
+    double collective_hold_rad;
+    double collective_min_rad;
+    double collective_max_rad;
+    double rotor_speed_setpoint_radps;
+    double rotor_speed_min_radps;
+    double rotor_speed_max_radps;
+    double flare_time_to_impact_s;
+    double flare_collective_rad;
+    double spare_params[8];
+    uint32_t flare_enabled;
+    uint32_t _pad1;
 } rotorsim_Handshake;
 
-_Static_assert(sizeof(rotorsim_Handshake) == 72, "rotorsim_Handshake size");
+_Static_assert(sizeof(rotorsim_Handshake) == 248, "rotorsim_Handshake size");
 _Static_assert(offsetof(rotorsim_Handshake, interface_version) == 0, "offset");
 _Static_assert(offsetof(rotorsim_Handshake, role) == 4, "offset");
 _Static_assert(offsetof(rotorsim_Handshake, flags) == 8, "offset");
@@ -150,6 +170,22 @@ _Static_assert(offsetof(rotorsim_Handshake, run_id) == 16, "offset");
 _Static_assert(offsetof(rotorsim_Handshake, plant_dt_ns) == 48, "offset");
 _Static_assert(offsetof(rotorsim_Handshake, fsw_period_ns) == 56, "offset");
 _Static_assert(offsetof(rotorsim_Handshake, actuator_latency_ns) == 64, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, peer_timeout_ns) == 72, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, ground_pressure_pa) == 80, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, deploy_altitude_m) == 88, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, deploy_max_dynamic_pressure_pa) == 96, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, backup_deploy_time_s) == 104, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, collective_hold_rad) == 112, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, collective_min_rad) == 120, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, collective_max_rad) == 128, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, rotor_speed_setpoint_radps) == 136, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, rotor_speed_min_radps) == 144, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, rotor_speed_max_radps) == 152, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, flare_time_to_impact_s) == 160, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, flare_collective_rad) == 168, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, spare_params) == 176, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, flare_enabled) == 240, "offset");
+_Static_assert(offsetof(rotorsim_Handshake, _pad1) == 244, "offset");
 
 #ifdef __cplusplus
 }

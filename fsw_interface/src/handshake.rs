@@ -75,7 +75,8 @@ impl HandshakeError {
 
 impl Handshake {
     /// A handshake of this build's [`INTERFACE_VERSION`] for `role` ([`ROLE_PLANT`] or
-    /// [`ROLE_FSW`]); fails when `run_id` is not a valid run id.
+    /// [`ROLE_FSW`]); fails when `run_id` is not a valid run id. The FSW parameter
+    /// fields start at zero: the plant fills them from the scenario.
     pub fn new(
         role: u32,
         run_id: &str,
@@ -95,6 +96,7 @@ impl Handshake {
             plant_dt_ns,
             fsw_period_ns,
             actuator_latency_ns,
+            ..Self::default()
         })
     }
 

@@ -52,17 +52,17 @@ pub const ROLE_PLANT: u32 = 1;
 pub const ROLE_FSW: u32 = 2;
 
 /// iceoryx2 type name of [`SensorFrame`].
-pub const SENSOR_FRAME_TYPE_NAME: &str = "rotorsim::SensorFrame::v1";
+pub const SENSOR_FRAME_TYPE_NAME: &str = "rotorsim::SensorFrame::v2";
 /// iceoryx2 type name of [`ActuatorCommand`].
-pub const ACTUATOR_COMMAND_TYPE_NAME: &str = "rotorsim::ActuatorCommand::v1";
+pub const ACTUATOR_COMMAND_TYPE_NAME: &str = "rotorsim::ActuatorCommand::v2";
 /// iceoryx2 type name of [`FswTelemetry`].
-pub const FSW_TELEMETRY_TYPE_NAME: &str = "rotorsim::FswTelemetry::v1";
+pub const FSW_TELEMETRY_TYPE_NAME: &str = "rotorsim::FswTelemetry::v2";
 /// iceoryx2 type name of [`Handshake`].
-pub const HANDSHAKE_TYPE_NAME: &str = "rotorsim::Handshake::v1";
+pub const HANDSHAKE_TYPE_NAME: &str = "rotorsim::Handshake::v2";
 
 /// One sample of every sensor, published by the plant every FSW period.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::SensorFrame::v1")]
+#[type_name("rotorsim::SensorFrame::v2")]
 #[repr(C)]
 pub struct SensorFrame {
     /// Frame sequence number k, starting at 0, +1 per published frame.
@@ -102,7 +102,7 @@ impl SensorFrame {
 
 /// The flight software's answer to one [`SensorFrame`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::ActuatorCommand::v1")]
+#[type_name("rotorsim::ActuatorCommand::v2")]
 #[repr(C)]
 pub struct ActuatorCommand {
     /// Sequence number of the [`SensorFrame`] this command answers.
@@ -123,7 +123,7 @@ pub struct ActuatorCommand {
 
 /// The flight software's own estimates and controller state, logged beside truth.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::FswTelemetry::v1")]
+#[type_name("rotorsim::FswTelemetry::v2")]
 #[repr(C)]
 pub struct FswTelemetry {
     /// Sequence number of the [`SensorFrame`] these estimates were computed from.
@@ -151,14 +151,14 @@ pub const RUN_ID_CAPACITY: usize = 32;
 
 /// Exchanged once by both sides before step 0; see [`Handshake::check_compatible`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::Handshake::v1")]
+#[type_name("rotorsim::Handshake::v2")]
 #[repr(C)]
 pub struct Handshake {
     /// [`crate::INTERFACE_VERSION`] of the sender.
     pub interface_version: u32,
     /// Sender role: [`ROLE_PLANT`] or [`ROLE_FSW`].
     pub role: u32,
-    /// Reserved capability flags, 0 in interface version 1; not compared.
+    /// Flags, `HANDSHAKE_FLAG_*` bits (0 in the opening handshake); not compared.
     pub flags: u32,
     /// Explicit padding, always zero.
     pub _pad0: u32,
@@ -170,4 +170,44 @@ pub struct Handshake {
     pub fsw_period_ns: u64,
     /// Actuator latency applied to commands in sim time, ns.
     pub actuator_latency_ns: u64,
+    /// Silence after which a side declares its peer lost, ns (wall clock).
+    pub peer_timeout_ns: u64,
+    /// Static pressure at the landing site (QFE), Pa: the barometric altitude
+    /// reference. The FSW parameters below come from the scenario's `[fsw]`
+    /// section; the plant sends them, the FSW echoes what it adopted.
+    pub ground_pressure_pa: f64,
+    /// Deploy when the estimated height above ground falls below this, m.
+    pub deploy_altitude_m: f64,
+    /// Deploy only while the estimated dynamic pressure is below this, Pa
+    /// (infinite: no limit).
+    pub deploy_max_dynamic_pressure_pa: f64,
+    /// Backup deploy this long after the start of the run when the barometer is
+    /// invalid, s (0 or negative: no backup timer).
+    pub backup_deploy_time_s: f64,
+    /// Collective pitch held after deployment, rad (blade root pitch).
+    pub collective_hold_rad: f64,
+    /// Lowest collective pitch the actuator accepts, rad.
+    pub collective_min_rad: f64,
+    /// Highest collective pitch the actuator accepts, rad.
+    pub collective_max_rad: f64,
+    /// Rotor speed set point of the speed controller, rad/s.
+    pub rotor_speed_setpoint_radps: f64,
+    /// Rotor underspeed limit, rad/s.
+    pub rotor_speed_min_radps: f64,
+    /// Rotor overspeed limit, rad/s.
+    pub rotor_speed_max_radps: f64,
+    /// Flare when the estimated time to impact falls below this, s.
+    pub flare_time_to_impact_s: f64,
+    /// Collective pitch commanded in the flare, rad.
+    pub flare_collective_rad: f64,
+    /// Spare parameter slots (meaning defined by the FSW), 0 when unused.
+    pub spare_params: [f64; 8],
+    /// Flare enabled: 1, disabled: 0.
+    pub flare_enabled: u32,
+    /// Explicit padding, always zero.
+    pub _pad1: u32,
 }
+
+/// [`Handshake::flags`] bit: the plant ends the run (sent after the last frame);
+/// the FSW exits cleanly when it sees it.
+pub const HANDSHAKE_FLAG_END_OF_RUN: u32 = 1 << 0;

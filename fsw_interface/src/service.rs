@@ -8,7 +8,8 @@ pub const SERVICE_PREFIX: &str = "rotorsim";
 /// Maximum length of a run id, bytes (fits [`crate::messages::Handshake::run_id`]).
 pub const RUN_ID_MAX_LEN: usize = crate::messages::RUN_ID_CAPACITY;
 
-/// The services one run opens.
+/// The services one run opens: five publish-subscribe services and two event
+/// services (the wake-ups of the spin-then-block wait).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ServiceKind {
     /// Plant to FSW: [`crate::messages::SensorFrame`].
@@ -17,17 +18,27 @@ pub enum ServiceKind {
     Actuator,
     /// FSW to plant: [`crate::messages::FswTelemetry`].
     Telemetry,
-    /// Both ways, once: [`crate::messages::Handshake`].
-    Handshake,
+    /// Plant to FSW: the plant's [`crate::messages::Handshake`] (kept in history, so
+    /// an FSW that connects late or rejoins still gets it; also carries end of run).
+    PlantHandshake,
+    /// FSW to plant: the FSW's [`crate::messages::Handshake`] answer.
+    FswHandshake,
+    /// Event service the plant notifies after each publish; the FSW waits on it.
+    WakeFsw,
+    /// Event service the FSW notifies after each publish; the plant waits on it.
+    WakePlant,
 }
 
 impl ServiceKind {
     /// All kinds, in a fixed order.
-    pub const ALL: [ServiceKind; 4] = [
+    pub const ALL: [ServiceKind; 7] = [
         ServiceKind::Sensor,
         ServiceKind::Actuator,
         ServiceKind::Telemetry,
-        ServiceKind::Handshake,
+        ServiceKind::PlantHandshake,
+        ServiceKind::FswHandshake,
+        ServiceKind::WakeFsw,
+        ServiceKind::WakePlant,
     ];
 
     /// Last path component of the service name.
@@ -36,7 +47,10 @@ impl ServiceKind {
             ServiceKind::Sensor => "sensor",
             ServiceKind::Actuator => "actuator",
             ServiceKind::Telemetry => "telemetry",
-            ServiceKind::Handshake => "handshake",
+            ServiceKind::PlantHandshake => "handshake_plant",
+            ServiceKind::FswHandshake => "handshake_fsw",
+            ServiceKind::WakeFsw => "wake_fsw",
+            ServiceKind::WakePlant => "wake_plant",
         }
     }
 }

@@ -89,6 +89,22 @@ fn rust_layouts() -> Vec<(&'static str, usize, Vec<Field>)> {
                 plant_dt_ns,
                 fsw_period_ns,
                 actuator_latency_ns,
+                peer_timeout_ns,
+                ground_pressure_pa,
+                deploy_altitude_m,
+                deploy_max_dynamic_pressure_pa,
+                backup_deploy_time_s,
+                collective_hold_rad,
+                collective_min_rad,
+                collective_max_rad,
+                rotor_speed_setpoint_radps,
+                rotor_speed_min_radps,
+                rotor_speed_max_radps,
+                flare_time_to_impact_s,
+                flare_collective_rad,
+                spare_params,
+                flare_enabled,
+                _pad1,
             }),
         ),
     ]
@@ -213,7 +229,7 @@ fn header_sizes_and_offsets_match_rust() {
 #[test]
 fn header_constants_match_rust() {
     let defines = header_defines();
-    let numbers: [(&str, u64); 16] = [
+    let numbers: [(&str, u64); 17] = [
         ("INTERFACE_VERSION", INTERFACE_VERSION.into()),
         ("RUN_ID_CAPACITY", RUN_ID_CAPACITY as u64),
         ("VALID_IMU", VALID_IMU.into()),
@@ -230,6 +246,10 @@ fn header_constants_match_rust() {
         ("DEPLOY_REQUEST_DEPLOY", DEPLOY_REQUEST_DEPLOY.into()),
         ("ROLE_PLANT", ROLE_PLANT.into()),
         ("ROLE_FSW", ROLE_FSW.into()),
+        (
+            "HANDSHAKE_FLAG_END_OF_RUN",
+            HANDSHAKE_FLAG_END_OF_RUN.into(),
+        ),
     ];
     for (name, value) in numbers {
         let text = defines
