@@ -7,9 +7,10 @@
 //! service and node files.
 
 use super::node::node_config;
+use super::services::ShmService;
 use crate::transport::TransportError;
 use iceoryx2::node::{Node, NodeState};
-use iceoryx2::prelude::{CallbackProgression, ipc};
+use iceoryx2::prelude::CallbackProgression;
 use std::path::{Path, PathBuf};
 
 /// Directory of iceoryx2's shared-memory files on Linux.
@@ -30,7 +31,7 @@ pub struct CleanupReport {
 /// opening a link does first).
 pub fn remove_dead_nodes() -> Result<CleanupReport, TransportError> {
     let mut dead = Vec::new();
-    Node::<ipc::Service>::list(&node_config(), |state| {
+    Node::<ShmService>::list(&node_config(), |state| {
         if let NodeState::Dead(view) = state {
             dead.push(view);
         }

@@ -4,6 +4,7 @@ use super::ShmConfig;
 use super::liveness::PeerTracker;
 use super::node::{Role, create_node};
 use super::ports::{Receiver, Sender, Waker, open_port_error};
+use super::services::ShmService;
 use super::services::{iceoryx_service_name, open_event, open_pubsub};
 use super::wait::Waiter;
 use crate::messages::{
@@ -12,7 +13,6 @@ use crate::messages::{
 use crate::service::ServiceKind;
 use crate::transport::{FswLink, PeerStatus, TransportError, WaitPolicy};
 use iceoryx2::node::Node;
-use iceoryx2::prelude::ipc;
 use std::time::{Duration, Instant};
 
 /// Longest single block while waiting for the plant handshake: a safety net in
@@ -35,7 +35,7 @@ pub struct ShmFswLink {
     newest_plant_handshake: Option<Handshake>,
     end_of_run: bool,
     // Last: the ports above are released before the node.
-    _node: Node<ipc::Service>,
+    _node: Node<ShmService>,
 }
 
 impl ShmFswLink {

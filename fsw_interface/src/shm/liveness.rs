@@ -2,8 +2,9 @@
 //! service. Costs a scan of node files (~150 us): callers use it on time-outs only.
 
 use super::node::{Role, scan_role};
+use super::services::ShmService;
 use crate::transport::{PeerStatus, TransportError};
-use iceoryx2::prelude::{PortFactory, ipc};
+use iceoryx2::prelude::PortFactory;
 
 /// Remembers whether the peer was ever seen, to tell `NotConnected` from `Gone`.
 #[derive(Debug, Clone)]
@@ -32,7 +33,7 @@ impl PeerTracker {
     /// otherwise Gone if it was seen before, NotConnected if never.
     pub fn status(
         &mut self,
-        service: &impl PortFactory<Service = ipc::Service>,
+        service: &impl PortFactory<Service = ShmService>,
     ) -> Result<PeerStatus, TransportError> {
         let scan = scan_role(
             |visit| {

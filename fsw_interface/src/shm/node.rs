@@ -1,10 +1,11 @@
 //! The iceoryx2 node of one side of a run: its name encodes role and run id so
 //! the peer can find it among the nodes of the run's services.
 
+use super::services::ShmService;
 use crate::service::{SERVICE_PREFIX, validate_run_id};
 use crate::transport::TransportError;
 use iceoryx2::node::{Node, NodeBuilder, NodeState, NodeView};
-use iceoryx2::prelude::{CallbackProgression, Config, NodeName, SignalHandlingMode, ipc};
+use iceoryx2::prelude::{CallbackProgression, Config, NodeName, SignalHandlingMode};
 
 /// Which side of the link a node belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,7 +72,7 @@ pub fn create_node(
     run_id: &str,
     role: Role,
     suffix: &str,
-) -> Result<Node<ipc::Service>, TransportError> {
+) -> Result<Node<ShmService>, TransportError> {
     validate_run_id(run_id)?;
     let full = node_full_name(run_id, role, suffix);
     let name = NodeName::new(&full).map_err(|e| TransportError::Open {
@@ -82,7 +83,7 @@ pub fn create_node(
         .name(&name)
         .config(&node_config())
         .signal_handling_mode(SignalHandlingMode::Disabled)
-        .create::<ipc::Service>()
+        .create::<ShmService>()
         .map_err(|e| TransportError::Open {
             service: full,
             message: format!("cannot create node: {e:?}"),
@@ -101,10 +102,10 @@ pub struct RoleScan {
 /// Scans `nodes` (a service's node list) for nodes of `role` in run `run_id`.
 pub fn scan_role<F>(nodes: F, run_id: &str, role: Role) -> Result<RoleScan, String>
 where
-    F: FnOnce(&mut dyn FnMut(NodeState<ipc::Service>) -> CallbackProgression) -> Result<(), String>,
+    F: FnOnce(&mut dyn FnMut(NodeState<ShmService>) -> CallbackProgression) -> Result<(), String>,
 {
     let mut scan = RoleScan::default();
-    let mut visit = |state: NodeState<ipc::Service>| {
+    let mut visit = |state: NodeState<ShmService>| {
         let (details, alive) = match &state {
             NodeState::Alive(view) => (view.details().clone(), true),
             NodeState::Dead(view) => (view.details().clone(), false),

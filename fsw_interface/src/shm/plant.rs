@@ -4,13 +4,13 @@ use super::ShmConfig;
 use super::liveness::PeerTracker;
 use super::node::{Role, create_node};
 use super::ports::{Receiver, Sender, Waker, open_port_error};
+use super::services::ShmService;
 use super::services::{iceoryx_service_name, open_event, open_pubsub};
 use super::wait::Waiter;
 use crate::messages::{ActuatorCommand, FswTelemetry, Handshake, SensorFrame};
 use crate::service::ServiceKind;
 use crate::transport::{PeerStatus, PlantLink, TransportError, WaitPolicy};
 use iceoryx2::node::Node;
-use iceoryx2::prelude::ipc;
 use std::time::Duration;
 
 /// The plant's end of a shared-memory link (one iceoryx2 node, seven services).
@@ -26,7 +26,7 @@ pub struct ShmPlantLink {
     waiter: Waiter,
     peer: PeerTracker,
     // Last: the ports above are released before the node.
-    _node: Node<ipc::Service>,
+    _node: Node<ShmService>,
 }
 
 impl ShmPlantLink {

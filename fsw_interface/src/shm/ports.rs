@@ -1,19 +1,20 @@
 //! Typed publisher, subscriber and notifier wrappers that turn iceoryx2 errors
 //! into [`TransportError`]s naming the service.
 
+use super::services::ShmService;
 use super::services::{EVENT_MESSAGE, Event, PubSub};
 use crate::transport::TransportError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::port::update_connections::UpdateConnections;
-use iceoryx2::prelude::{PortFactory, ZeroCopySend, ipc};
+use iceoryx2::prelude::{PortFactory, ZeroCopySend};
 use std::fmt::Debug;
 
 /// Sending end of one publish-subscribe service.
 pub struct Sender<T: Debug + ZeroCopySend + 'static> {
     service: PubSub<T>,
-    publisher: Publisher<ipc::Service, T, ()>,
+    publisher: Publisher<ShmService, T, ()>,
 }
 
 impl<T: Debug + ZeroCopySend + Copy + 'static> Sender<T> {
@@ -56,7 +57,7 @@ impl<T: Debug + ZeroCopySend + Copy + 'static> Sender<T> {
 /// Receiving end of one publish-subscribe service.
 pub struct Receiver<T: Debug + ZeroCopySend + 'static> {
     service: PubSub<T>,
-    subscriber: Subscriber<ipc::Service, T, ()>,
+    subscriber: Subscriber<ShmService, T, ()>,
 }
 
 impl<T: Debug + ZeroCopySend + Copy + 'static> Receiver<T> {
@@ -101,7 +102,7 @@ impl<T: Debug + ZeroCopySend + Copy + 'static> Receiver<T> {
 /// Wake-up notifier of the peer's event service.
 pub struct Waker {
     service_name: String,
-    notifier: Notifier<ipc::Service>,
+    notifier: Notifier<ShmService>,
 }
 
 impl Waker {

@@ -8,7 +8,7 @@ use crate::service::{ServiceKind, service_name};
 use crate::transport::TransportError;
 use iceoryx2::node::Node;
 use iceoryx2::port::event_id::EventId;
-use iceoryx2::prelude::{ServiceName, ZeroCopySend, ipc};
+use iceoryx2::prelude::{ServiceName, ZeroCopySend, ipc_threadsafe};
 use iceoryx2::service::port_factory::{event, publish_subscribe};
 use std::fmt::Debug;
 
@@ -34,10 +34,15 @@ pub const EVENT_PEER_DEAD: EventId = EventId::new(3);
 /// Largest event id used.
 const EVENT_ID_MAX: usize = 3;
 
+/// The iceoryx2 service flavour of every port: inter-process, with thread-safe
+/// ports so a link can move between threads (same shared-memory layout as
+/// `ipc::Service`, so a peer built on either joins).
+pub type ShmService = ipc_threadsafe::Service;
+
 /// A publish-subscribe service of the run.
-pub type PubSub<T> = publish_subscribe::PortFactory<ipc::Service, T, ()>;
+pub type PubSub<T> = publish_subscribe::PortFactory<ShmService, T, ()>;
 /// An event service of the run.
-pub type Event = event::PortFactory<ipc::Service>;
+pub type Event = event::PortFactory<ShmService>;
 
 /// The iceoryx2 name of service `kind` of run `run_id`.
 pub fn iceoryx_service_name(
@@ -61,7 +66,7 @@ pub fn history_size(kind: ServiceKind) -> usize {
 
 /// Opens (or creates) the publish-subscribe service `kind` of `run_id` for payload `T`.
 pub fn open_pubsub<T: Debug + ZeroCopySend>(
-    node: &Node<ipc::Service>,
+    node: &Node<ShmService>,
     run_id: &str,
     kind: ServiceKind,
 ) -> Result<PubSub<T>, TransportError> {
@@ -81,7 +86,7 @@ pub fn open_pubsub<T: Debug + ZeroCopySend>(
 
 /// Opens (or creates) the event service `kind` (a wake-up) of `run_id`.
 pub fn open_event(
-    node: &Node<ipc::Service>,
+    node: &Node<ShmService>,
     run_id: &str,
     kind: ServiceKind,
 ) -> Result<Event, TransportError> {

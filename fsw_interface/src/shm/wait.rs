@@ -6,9 +6,9 @@
 //! message published after the check always leaves an event that ends the block.
 //! Every wake-up (message, peer joined, EINTR, spurious) leads to a new check.
 
+use super::services::ShmService;
 use crate::transport::{TransportError, WaitPolicy};
 use iceoryx2::port::listener::{Listener, ListenerWaitError};
-use iceoryx2::prelude::ipc;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -19,7 +19,7 @@ pub type Poll<T> = Result<Option<T>, TransportError>;
 /// Waits for the peer's wake-up events on one listener.
 pub struct Waiter {
     policy: WaitPolicy,
-    listener: Listener<ipc::Service>,
+    listener: Listener<ShmService>,
     terminate: Option<Arc<AtomicBool>>,
     service: String,
 }
@@ -29,7 +29,7 @@ impl Waiter {
     /// `terminate`, when set, ends every wait with [`TransportError::Terminated`].
     pub fn new(
         policy: WaitPolicy,
-        listener: Listener<ipc::Service>,
+        listener: Listener<ShmService>,
         terminate: Option<Arc<AtomicBool>>,
         service: String,
     ) -> Self {
