@@ -25,7 +25,7 @@ pub fn unique_run_id(tag: &str) -> String {
 
 /// Quiet iceoryx2 (its warnings would clutter the output).
 pub fn quiet() {
-    iceoryx2::prelude::set_log_level(iceoryx2::prelude::LogLevel::Error);
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
 }
 
 /// Plant link of `run_id`.
