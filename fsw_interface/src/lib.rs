@@ -9,6 +9,7 @@
 
 pub mod handshake;
 pub mod inproc;
+pub mod latency;
 pub mod messages;
 pub mod service;
 pub mod shm;

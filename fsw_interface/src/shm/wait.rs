@@ -13,6 +13,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+/// Busy-poll time before the spin loop starts yielding the CPU between checks.
+pub const PURE_SPIN: Duration = Duration::from_micros(5);
+
 /// What one check of the subscriber found.
 pub type Poll<T> = Result<Option<T>, TransportError>;
 
@@ -80,9 +83,19 @@ impl Waiter {
         spin: Duration,
         poll: &mut impl FnMut() -> Poll<T>,
     ) -> Poll<T> {
-        while start.elapsed() < spin {
+        loop {
+            let elapsed = start.elapsed();
+            if elapsed >= spin {
+                break;
+            }
             self.check_terminate()?;
-            std::hint::spin_loop();
+            if elapsed < PURE_SPIN {
+                std::hint::spin_loop();
+            } else {
+                // Lets a peer that shares this core run (on 2 cores the scheduler
+                // often puts a woken peer beside its waker).
+                std::thread::yield_now();
+            }
             if let Some(value) = poll()? {
                 return Ok(Some(value));
             }

@@ -2,6 +2,7 @@
 //! its `Args` struct and a `run` function; errors are `anyhow` here only.
 
 pub mod atmos;
+pub mod latency;
 pub mod polar;
 pub mod range_spec;
 pub mod rotor_loads;
@@ -29,6 +30,8 @@ pub enum Command {
     RotorLoads(rotor_loads::RotorLoadsArgs),
     /// Airfoil coefficients `alpha_deg,cl,cd` at one Reynolds number, or `--list` the built-ins.
     Polar(polar::PolarArgs),
+    /// Ping-pong round-trip latency over the plant/FSW transport (percentiles, us).
+    Latency(latency::LatencyArgs),
 }
 
 /// Error marking bad user input (exit code 2).
@@ -43,6 +46,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Atmos(args) => atmos::run(&args),
         Command::RotorLoads(args) => rotor_loads::run(&args),
         Command::Polar(args) => polar::run(&args),
+        Command::Latency(args) => latency::run(&args),
     }
 }
 

@@ -1,0 +1,144 @@
+//! `sim latency`: ping-pong round trips over the real plant/FSW transport with
+//! the real message sizes; prints `p50_us`, `p90_us`, `p99_us`, `p999_us`,
+//! `max_us`, `frames` one per line, or one JSON object with `--json`.
+//!
+//! Over shm the echo peer is this executable again (`sim latency --echo
+//! --run-id X`, hidden flags), started and reaped by the benchmark.
+
+use anyhow::Context;
+use fsw_interface::WaitPolicy;
+use fsw_interface::latency::{ECHO_TIMEOUT, Transport, run_echo, run_ping_pong};
+use fsw_interface::shm::{ShmConfig, ShmFswLink};
+use fsw_interface::timing::Percentiles;
+use std::time::Duration;
+
+use crate::cli::UsageError;
+
+/// Transport of the benchmark.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransportArg {
+    /// iceoryx2 shared memory, echo in a second process.
+    Shm,
+    /// crossbeam channels, echo in a thread.
+    Inproc,
+}
+
+/// Wait policy of both sides.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WaitArg {
+    /// Busy-poll.
+    Spin,
+    /// Block on the wake-up event at once.
+    Block,
+    /// Busy-poll for `--spin-us`, then block.
+    Hybrid,
+}
+
+/// Arguments of `sim latency`.
+#[derive(clap::Args, Debug)]
+pub struct LatencyArgs {
+    /// Measured round trips (after a short warm-up).
+    #[arg(long, default_value_t = 10_000)]
+    pub frames: u64,
+    /// Transport.
+    #[arg(long, value_enum, default_value_t = TransportArg::Shm)]
+    pub transport: TransportArg,
+    /// Wait policy.
+    #[arg(long, value_enum, default_value_t = WaitArg::Hybrid)]
+    pub wait: WaitArg,
+    /// Spin budget of `--wait hybrid`, us.
+    #[arg(long, default_value_t = 50)]
+    pub spin_us: u64,
+    /// Print one JSON object instead of one line per figure.
+    #[arg(long)]
+    pub json: bool,
+    /// Internal: run as the echo peer of run `--run-id`.
+    #[arg(long, hide = true)]
+    pub echo: bool,
+    /// Internal: run id of the echo peer.
+    #[arg(long, hide = true)]
+    pub run_id: Option<String>,
+}
+
+/// Runs the benchmark (or the echo peer) and prints the figures.
+pub fn run(args: &LatencyArgs) -> anyhow::Result<()> {
+    let wait = wait_policy(args.wait, args.spin_us);
+    if args.echo {
+        return run_echo_peer(args, wait);
+    }
+    let transport = match args.transport {
+        TransportArg::Inproc => Transport::Inproc,
+        TransportArg::Shm => shm_transport(args)?,
+    };
+    let stats = run_ping_pong(transport, wait, args.frames).context("latency benchmark")?;
+    print_stats(&stats, args.json)
+}
+
+/// The [`WaitPolicy`] of `--wait` with a hybrid spin budget of `spin_us`.
+pub fn wait_policy(wait: WaitArg, spin_us: u64) -> WaitPolicy {
+    match wait {
+        WaitArg::Spin => WaitPolicy::Spin,
+        WaitArg::Block => WaitPolicy::Block,
+        WaitArg::Hybrid => WaitPolicy::Hybrid {
+            spin: Duration::from_micros(spin_us),
+        },
+    }
+}
+
+fn wait_name(wait: WaitArg) -> &'static str {
+    match wait {
+        WaitArg::Spin => "spin",
+        WaitArg::Block => "block",
+        WaitArg::Hybrid => "hybrid",
+    }
+}
+
+/// The shm transport with this executable as the echo peer of a fresh run id.
+fn shm_transport(args: &LatencyArgs) -> anyhow::Result<Transport> {
+    let run_id = format!("lat-{}-{}", std::process::id(), unique_suffix());
+    let exe = std::env::current_exe().context("locating the sim executable")?;
+    let mut echo = std::process::Command::new(exe);
+    echo.args(["latency", "--echo", "--run-id", &run_id])
+        .args(["--wait", wait_name(args.wait)])
+        .args(["--spin-us", &args.spin_us.to_string()]);
+    Ok(Transport::Shm { run_id, echo })
+}
+
+/// Low bits of the monotonic clock: two benchmarks of one pid never share a run id.
+fn unique_suffix() -> u64 {
+    fsw_interface::transport::monotonic_now_ns() % 1_000_000_000
+}
+
+fn run_echo_peer(args: &LatencyArgs, wait: WaitPolicy) -> anyhow::Result<()> {
+    let run_id = args
+        .run_id
+        .as_deref()
+        .ok_or_else(|| UsageError("--echo needs --run-id".to_string()))?;
+    let mut config = ShmConfig::new(run_id, wait);
+    config.node_name = "echo".to_string();
+    let mut link = ShmFswLink::open(&config).context("opening the echo link")?;
+    run_echo(&mut link, ECHO_TIMEOUT).context("echo peer")?;
+    Ok(())
+}
+
+fn print_stats(stats: &Percentiles, json: bool) -> anyhow::Result<()> {
+    if json {
+        let value = serde_json::json!({
+            "p50_us": stats.p50,
+            "p90_us": stats.p90,
+            "p99_us": stats.p99,
+            "p999_us": stats.p999,
+            "max_us": stats.max,
+            "frames": stats.count,
+        });
+        println!("{value}");
+    } else {
+        println!("p50_us {}", stats.p50);
+        println!("p90_us {}", stats.p90);
+        println!("p99_us {}", stats.p99);
+        println!("p999_us {}", stats.p999);
+        println!("max_us {}", stats.max);
+        println!("frames {}", stats.count);
+    }
+    Ok(())
+}
