@@ -58,8 +58,8 @@ pub enum Transport {
     Shm {
         /// Run id of the benchmark's services.
         run_id: String,
-        /// Command line of the echo process.
-        echo: Command,
+        /// Command line of the echo process (boxed: a `Command` is large).
+        echo: Box<Command>,
     },
 }
 
@@ -75,7 +75,7 @@ pub fn run_ping_pong(
     }
     match transport {
         Transport::Inproc => run_inproc(wait, frames),
-        Transport::Shm { run_id, echo } => run_shm(&run_id, echo, wait, frames),
+        Transport::Shm { run_id, echo } => run_shm(&run_id, *echo, wait, frames),
     }
 }
 

@@ -36,11 +36,7 @@ impl PeerTracker {
         service: &impl PortFactory<Service = ShmService>,
     ) -> Result<PeerStatus, TransportError> {
         let scan = scan_role(
-            |visit| {
-                service
-                    .nodes(|state| visit(state))
-                    .map_err(|e| format!("{e:?}"))
-            },
+            |visit| service.nodes(visit).map_err(|e| format!("{e:?}")),
             &self.run_id,
             self.peer,
         )

@@ -101,7 +101,10 @@ fn shm_transport(args: &LatencyArgs) -> anyhow::Result<Transport> {
     echo.args(["latency", "--echo", "--run-id", &run_id])
         .args(["--wait", wait_name(args.wait)])
         .args(["--spin-us", &args.spin_us.to_string()]);
-    Ok(Transport::Shm { run_id, echo })
+    Ok(Transport::Shm {
+        run_id,
+        echo: Box::new(echo),
+    })
 }
 
 /// Low bits of the monotonic clock: two benchmarks of one pid never share a run id.
