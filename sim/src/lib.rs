@@ -12,6 +12,7 @@
 //!   the blade pointing aft (-x_r, the downwind/tail position for forward flight),
 //!   psi = 90 deg pointing to starboard (+y_b), the advancing side.
 
+pub mod actuators;
 pub mod aero;
 pub mod atmosphere;
 pub mod dynamics;
@@ -20,6 +21,7 @@ pub mod integrate;
 pub mod plant;
 pub mod rotor;
 pub mod scenario;
+pub mod sensors;
 pub mod telemetry;
 pub mod units;
 pub mod vehicle;

@@ -96,10 +96,38 @@ pub struct TelemetryRow {
     pub rho_kgm3: f64,
     /// Load factor: magnitude of the non-gravitational specific force over g0.
     pub load_factor: f64,
+    /// Command and flight-software columns (all zero in open loop).
+    pub fsw: FswColumns,
+}
+
+/// The flight software's side of a telemetry row: the last valid command and
+/// the FSW telemetry that came with it. Message contents only, never wall time,
+/// so lockstep runs stay byte-identical. All zero in open loop (`--fsw none`)
+/// and until the first valid command.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FswColumns {
+    /// Collective of the last valid command, deg.
+    pub cmd_collective_deg: f64,
+    /// Deploy request of the last valid command (0 or 1).
+    pub cmd_deploy: f64,
+    /// Frame sequence the last valid command answered.
+    pub cmd_seq: f64,
+    /// FSW mode of the last valid command.
+    pub fsw_mode: f64,
+    /// FSW estimate of the height above ground, m.
+    pub fsw_alt_est_m: f64,
+    /// FSW estimate of the vertical speed, positive up, m/s.
+    pub fsw_vz_est_mps: f64,
+    /// FSW estimate of the dynamic pressure, Pa.
+    pub fsw_q_est_pa: f64,
+    /// FSW rotor speed set point, rpm.
+    pub fsw_rpm_setpoint_rpm: f64,
+    /// FSW rotor speed controller integrator, as collective, deg.
+    pub fsw_integrator_deg: f64,
 }
 
 /// Column names of `telemetry.csv`, in row order.
-pub const TELEMETRY_COLUMNS: [&str; 30] = [
+pub const TELEMETRY_COLUMNS: [&str; 39] = [
     "t_s",
     "alt_m",
     "pn_m",
@@ -130,11 +158,21 @@ pub const TELEMETRY_COLUMNS: [&str; 30] = [
     "wind_e_mps",
     "rho_kgm3",
     "load_factor",
+    "cmd_collective_deg",
+    "cmd_deploy",
+    "cmd_seq",
+    "fsw_mode",
+    "fsw_alt_est_m",
+    "fsw_vz_est_mps",
+    "fsw_q_est_pa",
+    "fsw_rpm_setpoint_rpm",
+    "fsw_integrator_deg",
 ];
 
 impl TelemetryRow {
     /// The row's values in [`TELEMETRY_COLUMNS`] order.
-    pub fn values(&self) -> [f64; 30] {
+    pub fn values(&self) -> [f64; 39] {
+        let f = &self.fsw;
         [
             self.t_s,
             self.alt_m,
@@ -166,6 +204,15 @@ impl TelemetryRow {
             self.wind_e_mps,
             self.rho_kgm3,
             self.load_factor,
+            f.cmd_collective_deg,
+            f.cmd_deploy,
+            f.cmd_seq,
+            f.fsw_mode,
+            f.fsw_alt_est_m,
+            f.fsw_vz_est_mps,
+            f.fsw_q_est_pa,
+            f.fsw_rpm_setpoint_rpm,
+            f.fsw_integrator_deg,
         ]
     }
 }
@@ -252,6 +299,61 @@ impl EventLog {
         self.sink
             .write_line(&format!("{t_s},{event},\"{detail}\""))?;
         self.sink.flush()
+    }
+}
+
+/// Column names of `timing.csv` (one row per published frame; wall-clock
+/// figures, so they live outside `telemetry.csv`).
+pub const TIMING_COLUMNS: [&str; 8] = [
+    "seq",
+    "sim_time_s",
+    "publish_wall_ns",
+    "receive_wall_ns",
+    "rtt_us",
+    "fsw_compute_us",
+    "late",
+    "lost",
+];
+
+/// One row of `timing.csv`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TimingRow {
+    /// Frame sequence number.
+    pub seq: u64,
+    /// Sim time of the frame, s.
+    pub sim_time_s: f64,
+    /// Plant monotonic wall clock when the frame was published, ns.
+    pub publish_wall_ns: u64,
+    /// Plant monotonic wall clock when the answering command was received, ns
+    /// (None: never answered).
+    pub receive_wall_ns: Option<u64>,
+    /// FSW compute time from the command's own stamps (publish - receive), us.
+    pub fsw_compute_us: Option<f64>,
+    /// The command arrived after the next frame was published.
+    pub late: bool,
+}
+
+impl TimingRow {
+    /// Round trip, plant receive minus plant publish, us.
+    pub fn rtt_us(&self) -> Option<f64> {
+        self.receive_wall_ns
+            .map(|r| r.saturating_sub(self.publish_wall_ns) as f64 / 1000.0)
+    }
+
+    /// The row as a CSV line (empty fields for a frame never answered).
+    pub fn line(&self) -> String {
+        let opt = |v: Option<String>| v.unwrap_or_default();
+        format!(
+            "{},{},{},{},{},{},{},{}",
+            self.seq,
+            self.sim_time_s,
+            self.publish_wall_ns,
+            opt(self.receive_wall_ns.map(|v| v.to_string())),
+            opt(self.rtt_us().map(|v| v.to_string())),
+            opt(self.fsw_compute_us.map(|v| v.to_string())),
+            u8::from(self.late),
+            u8::from(self.receive_wall_ns.is_none()),
+        )
     }
 }
 

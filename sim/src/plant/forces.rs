@@ -31,6 +31,9 @@ pub struct ForceReport {
     pub body_drag_n: f64,
     /// Non-gravitational specific force magnitude, m/s^2.
     pub specific_force_mps2: f64,
+    /// Non-gravitational specific force in body axes (what an accelerometer at
+    /// the CG measures), m/s^2.
+    pub specific_force_body_mps2: Vector3<f64>,
 }
 
 /// Inputs of one derivative evaluation besides the state.
@@ -40,6 +43,8 @@ pub struct StageInputs {
     pub t_s: f64,
     /// Rotor release time, s (None: stowed).
     pub release_s: Option<f64>,
+    /// Collective pitch at the blade root (actuator position), rad.
+    pub collective_rad: f64,
 }
 
 /// State derivative at `(inputs.t_s, state)` and the loads behind it.
@@ -77,7 +82,7 @@ pub fn derivative(
             velocity_air_rotor_mps: body_to_rotor() * hub_velocity_body,
             body_rates_rotor_radps: body_to_rotor() * state.body_rates_radps,
             rotor_speed_radps: state.rotor_speed_radps,
-            collective_rad: model.collective_rad,
+            collective_rad: inputs.collective_rad,
             density_kgpm3: air.density_kgpm3,
             viscosity_pas: air.viscosity_pas,
         };
@@ -114,6 +119,7 @@ pub fn derivative(
         deploy_fraction,
         body_drag_n: drag_ned_n.norm(),
         specific_force_mps2: loads.force_body_n.norm() / model.mass.mass_kg(),
+        specific_force_body_mps2: loads.force_body_n / model.mass.mass_kg(),
     };
     Ok((dx, report))
 }

@@ -4,9 +4,11 @@
 use super::forces::ForceReport;
 use super::model::PlantError;
 use super::stepper::Plant;
-use super::summary::{DescentWindow, Outcome, Summary};
+use super::summary::{DescentWindow, FswSummary, Outcome, Summary};
 use super::touchdown::Touchdown;
-use crate::telemetry::{CsvSink, EventLog, TELEMETRY_COLUMNS, TelemetryError, TelemetryRow};
+use crate::telemetry::{
+    CsvSink, EventLog, FswColumns, TELEMETRY_COLUMNS, TelemetryError, TelemetryRow,
+};
 use crate::vehicle::VehicleState;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -121,7 +123,7 @@ pub fn run_open_loop(
 /// Counts the steps whose rotor loads (first RK4 stage, as logged) had an element Reynolds
 /// number outside the section tables (clamped lookups); the first one gets a `re_clamped` event
 /// with the Re and the range. Never silent: the count goes to `summary.json`.
-fn check_reynolds(
+pub(super) fn check_reynolds(
     events: &mut EventLog,
     stats: &mut RunStats,
     plant: &Plant,
@@ -151,7 +153,7 @@ fn check_reynolds(
     events.record(t_s, "re_clamped", &detail)
 }
 
-fn record_deploy(
+pub(super) fn record_deploy(
     events: &mut EventLog,
     stats: &mut RunStats,
     alt_m: f64,
@@ -164,7 +166,7 @@ fn record_deploy(
     events.record(t_s, "deploy", &detail)
 }
 
-fn dynamic_pressure_pa(report: &ForceReport) -> f64 {
+pub(super) fn dynamic_pressure_pa(report: &ForceReport) -> f64 {
     let rho = report.air.map_or(0.0, |a| a.density_kgpm3);
     0.5 * rho * report.air_velocity_ned_mps.norm_squared()
 }
@@ -172,13 +174,13 @@ fn dynamic_pressure_pa(report: &ForceReport) -> f64 {
 /// Which steps get a telemetry row: the first step at or after each multiple
 /// of the interval (integer arithmetic on step counts where possible).
 #[derive(Clone, Copy, Debug)]
-struct LogSchedule {
+pub(super) struct LogSchedule {
     steps_per_interval: f64,
     next_row: u64,
 }
 
 impl LogSchedule {
-    fn new(dt_s: f64, interval_s: f64) -> Self {
+    pub(super) fn new(dt_s: f64, interval_s: f64) -> Self {
         Self {
             steps_per_interval: interval_s / dt_s,
             next_row: 0,
@@ -186,7 +188,7 @@ impl LogSchedule {
     }
 
     /// True when step `k` takes the next row (and then moves the schedule on).
-    fn is_due(&mut self, k: u64) -> bool {
+    pub(super) fn is_due(&mut self, k: u64) -> bool {
         // Row j falls on step ceil(j * steps_per_interval), with a tolerance
         // for intervals that are whole multiples of dt up to rounding.
         let due_step = (self.next_row as f64 * self.steps_per_interval - 1e-9).ceil();
@@ -228,7 +230,7 @@ mod tests {
 
 /// Extremes and counters gathered from the logged rows.
 #[derive(Debug, Default)]
-struct RunStats {
+pub(super) struct RunStats {
     rows: u64,
     deploy: Option<(f64, f64, f64)>,
     peak_rpm: f64,
@@ -248,6 +250,7 @@ fn telemetry_row(
     report: &ForceReport,
     collective_deg: f64,
     ground_m: f64,
+    fsw: FswColumns,
 ) -> TelemetryRow {
     let euler = s.euler_angles_rad();
     let (roll, pitch, yaw) = (euler.roll_rad, euler.pitch_rad, euler.yaw_rad);
@@ -291,6 +294,7 @@ fn telemetry_row(
         wind_e_mps: report.wind_ned_mps.y,
         rho_kgm3: air.density_kgpm3,
         load_factor: report.specific_force_mps2 / crate::dynamics::STANDARD_GRAVITY_MPS2,
+        fsw,
     }
 }
 
@@ -301,14 +305,27 @@ fn log_row(
     t_s: f64,
     state: &VehicleState,
 ) -> Result<(), TelemetryError> {
+    log_row_with(sink, stats, plant, t_s, state, FswColumns::default())
+}
+
+/// Logs one telemetry row with the FSW columns `fsw`.
+pub(super) fn log_row_with(
+    sink: &mut CsvSink,
+    stats: &mut RunStats,
+    plant: &Plant,
+    t_s: f64,
+    state: &VehicleState,
+    fsw: FswColumns,
+) -> Result<(), TelemetryError> {
     let report = plant.report();
     let model = plant.model();
     let row = telemetry_row(
         t_s,
         state,
         report,
-        model.collective_rad.to_degrees(),
+        plant.collective_rad().to_degrees(),
         model.ground_altitude_m,
+        fsw,
     );
     stats.observe(&row, report);
     sink.write_numbers(&row.values())
@@ -320,10 +337,21 @@ fn log_touchdown(
     plant: &Plant,
     td: &Touchdown,
 ) -> Result<(), TelemetryError> {
+    log_touchdown_with(sink, stats, plant, td, FswColumns::default())
+}
+
+/// Logs the touchdown row with the FSW columns `fsw`.
+pub(super) fn log_touchdown_with(
+    sink: &mut CsvSink,
+    stats: &mut RunStats,
+    plant: &Plant,
+    td: &Touchdown,
+    fsw: FswColumns,
+) -> Result<(), TelemetryError> {
     let mut state = plant.state();
     state.position_ned_m = td.position_ned_m;
     state.velocity_ned_mps = td.velocity_ned_mps;
-    log_row(sink, stats, plant, td.time_s, &state)
+    log_row_with(sink, stats, plant, td.time_s, &state, fsw)
 }
 
 impl RunStats {
@@ -345,7 +373,7 @@ impl RunStats {
         }
     }
 
-    fn into_summary(
+    pub(super) fn into_summary(
         self,
         info: RunInfo,
         plant: &Plant,
@@ -361,7 +389,11 @@ impl RunStats {
             seed: info.seed,
             outcome,
             error,
-            fsw: "none".to_string(),
+            fsw: FswSummary {
+                mode: "none".to_string(),
+                ..FswSummary::default()
+            },
+            timing: None,
             dt_s: plant.model().dt_s,
             inflow: info.inflow,
             steps: plant.step_count(),

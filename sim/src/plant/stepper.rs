@@ -1,7 +1,10 @@
-//! The mutable plant: state, step counter, deployment and touchdown.
+//! The mutable plant: state, step counter, actuators (collective, deployment)
+//! and touchdown.
 //!
 //! Time is the integer step count; sim time = step * dt (no accumulated
-//! floating-point clock).
+//! floating-point clock). The collective is actuator state handed to the
+//! derivative through its inputs; deployment comes either from the scenario's
+//! schedule (open loop) or from commands ([`Plant::into_commanded`]).
 
 use super::forces::{ForceReport, StageInputs, derivative};
 use super::model::{DeployTrigger, PlantError, PlantModel};
@@ -26,19 +29,28 @@ pub struct Plant {
     state: VehicleState,
     step: u64,
     release_s: Option<f64>,
+    collective_rad: f64,
+    commanded: bool,
     inflow: InflowState,
     last_report: ForceReport,
 }
+
+/// Unfold time used when a commanded deployment meets a scenario without a
+/// `[deployment]` table, s (the scenario default of `deployment.unfold_time_s`).
+pub const DEFAULT_UNFOLD_TIME_S: f64 = 0.5;
 
 impl Plant {
     /// A plant at t = 0 in the model's initial state.
     pub fn new(model: PlantModel) -> Result<Self, PlantError> {
         let state = model.initial_state;
+        let collective_rad = model.collective_rad;
         let mut plant = Self {
             model,
             state,
             step: 0,
             release_s: None,
+            collective_rad,
+            commanded: false,
             inflow: InflowState::default(),
             last_report: ForceReport::default(),
         };
@@ -67,6 +79,63 @@ impl Plant {
         self.state
     }
 
+    /// This plant with deployment under command ([`Plant::release_now`])
+    /// instead of the scenario's trigger, and a deployment plan (the
+    /// scenario's unfold time, or [`DEFAULT_UNFOLD_TIME_S`]) when the rotor
+    /// has none. Any release already done by the trigger at step 0 is undone;
+    /// after step 0 the plant is returned unchanged but for the mode.
+    pub fn into_commanded(mut self) -> Result<Self, PlantError> {
+        self.commanded = true;
+        if self.step == 0 {
+            self.release_s = None;
+            if self.model.deployment.is_none() && self.model.rotor.is_some() {
+                self.model.deployment = Some(super::model::DeploymentPlan {
+                    trigger: DeployTrigger::Time(f64::INFINITY),
+                    unfold_time_s: DEFAULT_UNFOLD_TIME_S,
+                });
+            }
+            self.refresh_report()?;
+        }
+        Ok(self)
+    }
+
+    /// True when deployment follows commands ([`Plant::into_commanded`]).
+    pub fn is_commanded(&self) -> bool {
+        self.commanded
+    }
+
+    /// Releases the rotor at the current step (latched, irreversible); returns
+    /// the release time, s, when it happened now (None when already released).
+    pub fn release_now(&mut self) -> Option<f64> {
+        if self.release_s.is_some() {
+            return None;
+        }
+        let t_s = self.time_s();
+        self.release_s = Some(t_s);
+        Some(t_s)
+    }
+
+    /// Current collective pitch (actuator position), rad.
+    pub fn collective_rad(&self) -> f64 {
+        self.collective_rad
+    }
+
+    /// Moves the collective actuator to `collective_rad` from the next step on.
+    /// The caller validates the value (finite, inside the actuator range): see
+    /// `crate::actuators`.
+    pub fn set_collective_rad(&mut self, collective_rad: f64) {
+        self.collective_rad = collective_rad;
+    }
+
+    /// Loads at the current state and actuator positions, evaluated on a copy
+    /// of the inflow warm-start memory, so the trajectory is unchanged (used by
+    /// the sensors).
+    pub fn loads_now(&self) -> Result<ForceReport, PlantError> {
+        let mut inflow = self.inflow;
+        let (_, report) = derivative(&self.model, self.stage_inputs(), &self.state, &mut inflow)?;
+        Ok(report)
+    }
+
     /// Rotor release time, s, once released.
     pub fn release_time_s(&self) -> Option<f64> {
         self.release_s
@@ -86,12 +155,22 @@ impl Plant {
         let t0 = self.time_s();
         let dt = self.model.dt_s;
         let release_s = self.release_s;
+        let collective_rad = self.collective_rad;
         let model = &self.model;
         let inflow = &mut self.inflow;
         let mut first_report = None;
         let s0 = self.state;
         let s1 = rk4_vehicle_step(t0, &s0, dt, |t_s, stage: &VehicleState| {
-            let (dx, report) = derivative(model, StageInputs { t_s, release_s }, stage, inflow)?;
+            let (dx, report) = derivative(
+                model,
+                StageInputs {
+                    t_s,
+                    release_s,
+                    collective_rad,
+                },
+                stage,
+                inflow,
+            )?;
             first_report.get_or_insert(report);
             Ok::<_, PlantError>(dx)
         })?;
@@ -117,7 +196,7 @@ impl Plant {
     /// Releases the rotor when its trigger holds at the current step; returns the
     /// release time if it happened now.
     fn check_deployment(&mut self) -> Option<f64> {
-        if self.release_s.is_some() {
+        if self.release_s.is_some() || self.commanded {
             return None;
         }
         let plan = self.model.deployment?;
@@ -132,11 +211,16 @@ impl Plant {
         release
     }
 
-    fn evaluate_now(&mut self) -> Result<(StateVector, ForceReport), PlantError> {
-        let inputs = StageInputs {
+    fn stage_inputs(&self) -> StageInputs {
+        StageInputs {
             t_s: self.time_s(),
             release_s: self.release_s,
-        };
+            collective_rad: self.collective_rad,
+        }
+    }
+
+    fn evaluate_now(&mut self) -> Result<(StateVector, ForceReport), PlantError> {
+        let inputs = self.stage_inputs();
         derivative(&self.model, inputs, &self.state, &mut self.inflow)
     }
 }

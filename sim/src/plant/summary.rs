@@ -13,6 +13,81 @@ pub enum Outcome {
     TimeLimit,
     /// The physics failed (see `error`).
     Error,
+    /// The flight software was lost (died or went silent) and the scenario's
+    /// `fsw.on_lost` policy is `abort`.
+    FswLost,
+    /// The run was stopped on request (SIGINT / SIGTERM).
+    Interrupted,
+}
+
+/// `summary.json` `fsw`: where the flight software came from and what it said.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct FswSummary {
+    /// How the FSW ran, set by the caller: `none` (open loop), `child`,
+    /// `command`, `external` or `inproc`.
+    pub mode: String,
+    /// Command line of the FSW process (filled by the CLI).
+    pub command: Option<String>,
+    /// Process id of the FSW (filled by the CLI).
+    pub pid: Option<u32>,
+    /// Exit status of the FSW process (filled by the CLI after the run).
+    pub exit_status: Option<i32>,
+    /// The FSW's handshake (filled by the loop; null in open loop or when none came).
+    pub handshake: Option<HandshakeSummary>,
+}
+
+/// The FSW's handshake as received.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct HandshakeSummary {
+    /// Interface version.
+    pub interface_version: u32,
+    /// Run id.
+    pub run_id: String,
+    /// Plant step, ns.
+    pub plant_dt_ns: u64,
+    /// FSW period, ns.
+    pub fsw_period_ns: u64,
+    /// Actuator latency, ns.
+    pub actuator_latency_ns: u64,
+    /// The FSW's own peer time-out, ns.
+    pub peer_timeout_ns: u64,
+    /// Deploy altitude the FSW adopted, m.
+    pub deploy_altitude_m: f64,
+    /// Collective hold the FSW adopted, deg.
+    pub collective_hold_deg: f64,
+    /// Handshakes accepted during the run (more than 1: the FSW rejoined).
+    pub count: u32,
+}
+
+/// `summary.json` `timing`: figures of the plant/FSW loop (null in open loop).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct TimingSummary {
+    /// `lockstep` or `realtime`.
+    pub mode: String,
+    /// Real-time factor (sim time over wall time asked for; null in lockstep).
+    pub realtime_factor: Option<f64>,
+    /// Transport name (`shm` or `inproc`).
+    pub transport: String,
+    /// Sensor frames published.
+    pub frames: u64,
+    /// Frames answered by a command.
+    pub answered_frames: u64,
+    /// Round trip per answered frame (plant receive - plant publish), us.
+    pub rtt_us: fsw_interface::timing::Percentiles,
+    /// FSW compute time per answered frame (from the command's stamps), us.
+    pub fsw_compute_us: fsw_interface::timing::Percentiles,
+    /// Steps that finished after their wall-clock slot (real time only).
+    pub deadline_misses: u64,
+    /// Commands that arrived after the next frame was published (real time only).
+    pub late_commands: u64,
+    /// Frames never answered.
+    pub lost_frames: u64,
+    /// Commands rejected by the actuator checks (see `command_rejected` events).
+    pub rejected_commands: u64,
+    /// Stale commands skipped (echoing an older frame than awaited, lockstep).
+    pub stale_commands: u64,
+    /// Sim time at which the FSW was declared lost, s (null: never).
+    pub fsw_lost_time_s: Option<f64>,
 }
 
 /// Contents of `summary.json`.
@@ -28,8 +103,10 @@ pub struct Summary {
     pub outcome: Outcome,
     /// Error message when `outcome` is `error`.
     pub error: Option<String>,
-    /// Flight-software mode (`none`: open loop).
-    pub fsw: String,
+    /// Flight software: mode, process, handshake.
+    pub fsw: FswSummary,
+    /// Loop timing (null in open loop).
+    pub timing: Option<TimingSummary>,
     /// Fixed step, s.
     pub dt_s: f64,
     /// Inflow model of the rotor (`none` without a rotor).

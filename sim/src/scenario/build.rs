@@ -74,6 +74,14 @@ pub(crate) fn build_scenario(
         .map(|e| build_environment(e, ck))
         .transpose()?
         .unwrap_or_default();
+    let fsw_context = super::fsw::FswContext {
+        simulation: &simulation,
+        initial: &initial,
+        rotor: rotor.as_ref(),
+        deployment: deployment.as_ref(),
+    };
+    let fsw = super::fsw::build_fsw(raw.fsw, &fsw_context, ck)?;
+    let faults = super::fsw::build_faults(raw.faults, ck)?;
     Ok(Scenario {
         name: raw.name.unwrap_or_else(|| file_stem(file)),
         description: raw.description.unwrap_or_default(),
@@ -85,6 +93,8 @@ pub(crate) fn build_scenario(
         rotor,
         deployment,
         environment,
+        fsw,
+        faults,
     })
 }
 

@@ -65,12 +65,33 @@
 //! (0 <= x < 360, direction the air moves toward, clockwise from north),
 //! `profile` ("step" | "one_minus_cos", default "step").
 //!
+//! `[fsw]` (optional; used only with flight software in the loop, see
+//! [`FswSpec`] for each key's range): `period_s` (a whole multiple of
+//! `simulation.dt_s`; default the multiple nearest to 0.01 s), `actuator_latency_s` (0 ..= 10 s, default
+//! 0.002), `timeout_s` (0 < x <= 3600 s, default 2; wall-clock silence before
+//! `fsw_lost`), `handshake_timeout_s` (default 10 s), `on_lost` ("abort" |
+//! "hold", default "abort"), and the FSW parameters sent in the handshake:
+//! `deploy_altitude_m` (height above ground; default `deployment.altitude_m`
+//! when that trigger is used, else `initial.altitude_m`), `collective_deg`
+//! (default `rotor.collective_deg`), `collective_min_deg` / `collective_max_deg`
+//! (actuator range, -45 ..= 45, default -20 / 20; also the range the plant
+//! validates commands against), `deploy_max_dynamic_pressure_pa` (> 0 or
+//! `inf`, default inf), `backup_deploy_time_s` (>= 0, default 0 = none),
+//! `rotor_rpm_setpoint` / `rotor_rpm_min` / `rotor_rpm_max` (default 1000 /
+//! 600 / 1500 rpm), `flare` (bool, default false), `flare_time_to_impact_s`
+//! (0 < x <= 60 s, default 2), `flare_collective_deg` (default 10, in the
+//! actuator range).
+//!
+//! `[faults]` (optional): `fsw_kill_at_s` (>= 0 s): at this sim time the plant
+//! loop asks its caller to kill the FSW process.
+//!
 //! `[output]` (optional): reserved; must be empty.
 
 mod airfoil;
 mod build;
 mod check;
 mod error;
+mod fsw;
 mod raw;
 mod spec;
 
@@ -79,10 +100,14 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 
 pub use error::{ScenarioError, ScenarioErrorKind};
+pub use fsw::{
+    DEFAULT_ACTUATOR_LATENCY_S, DEFAULT_FSW_PERIOD_S, DEFAULT_FSW_TIMEOUT_S,
+    DEFAULT_HANDSHAKE_TIMEOUT_S, default_steps_per_period, steps_per_period,
+};
 pub use spec::{
     AirfoilSpec, BladeMassSpec, DeployTrigger, DeploymentSpec, DragSpec, EnvironmentSpec,
-    GustProfileKind, GustSpec, InflowKind, InitialSpec, RotorSpec, Scenario, SectionSpec,
-    SimulationSpec, VehicleSpec,
+    FaultsSpec, FswSpec, GustProfileKind, GustSpec, InflowKind, InitialSpec, OnLost, RotorSpec,
+    Scenario, SectionSpec, SimulationSpec, VehicleSpec,
 };
 
 use check::Checker;
@@ -177,6 +202,11 @@ impl Scenario {
         if dt_s > sim.t_end_s {
             let allowed = format!("x <= simulation.t_end_s = {} s", sim.t_end_s);
             return Err(ck.out_of_range("--dt", dt_s, allowed));
+        }
+        if let Some(period_s) = self.fsw.period_s
+            && steps_per_period(period_s, dt_s).is_none()
+        {
+            return Err(fsw::not_a_multiple(&ck, "--dt", period_s, dt_s));
         }
         self.simulation.dt_s = dt_s;
         Ok(())

@@ -17,6 +17,8 @@ pub(crate) struct RawScenario {
     pub rotor: Option<RawRotor>,
     pub deployment: Option<RawDeployment>,
     pub environment: Option<RawEnvironment>,
+    pub fsw: Option<RawFsw>,
+    pub faults: Option<RawFaults>,
     #[allow(dead_code, reason = "reserved table: only checked to be empty")]
     pub output: Option<RawOutput>,
 }
@@ -172,3 +174,41 @@ pub(crate) enum RawGustProfile {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawOutput {}
+
+/// `[fsw]`: the flight-software loop and the parameters sent in the handshake.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFsw {
+    pub period_s: Option<f64>,
+    pub actuator_latency_s: Option<f64>,
+    pub timeout_s: Option<f64>,
+    pub handshake_timeout_s: Option<f64>,
+    pub on_lost: Option<RawOnLost>,
+    pub deploy_altitude_m: Option<f64>,
+    pub collective_deg: Option<f64>,
+    pub collective_min_deg: Option<f64>,
+    pub collective_max_deg: Option<f64>,
+    pub deploy_max_dynamic_pressure_pa: Option<f64>,
+    pub backup_deploy_time_s: Option<f64>,
+    pub rotor_rpm_setpoint: Option<f64>,
+    pub rotor_rpm_min: Option<f64>,
+    pub rotor_rpm_max: Option<f64>,
+    pub flare: Option<bool>,
+    pub flare_time_to_impact_s: Option<f64>,
+    pub flare_collective_deg: Option<f64>,
+}
+
+/// `fsw.on_lost` values.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum RawOnLost {
+    Abort,
+    Hold,
+}
+
+/// `[faults]`: faults injected by the scenario.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFaults {
+    pub fsw_kill_at_s: Option<f64>,
+}

@@ -26,6 +26,11 @@ pub struct Scenario {
     pub deployment: Option<DeploymentSpec>,
     /// `[environment]`: steady wind and gusts (default calm).
     pub environment: EnvironmentSpec,
+    /// `[fsw]`: the flight-software loop and the FSW parameters (all defaults
+    /// when the table is absent; unused by the open-loop run).
+    pub fsw: FswSpec,
+    /// `[faults]`: injected faults (none by default).
+    pub faults: FaultsSpec,
 }
 
 impl Scenario {
@@ -287,4 +292,100 @@ pub enum GustProfileKind {
     Step,
     /// "one_minus_cos": speed * (1 - cos(2 pi (t - start) / duration)) / 2.
     OneMinusCos,
+}
+
+/// `[fsw]` table: the plant/FSW loop and the parameters the plant sends to the
+/// FSW in its handshake. Angles in radians, rotor speeds in rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FswSpec {
+    /// `period_s`: FSW period (one sensor frame per period), s (a whole
+    /// multiple of `simulation.dt_s`, at most 10 s). `None` (key absent): the
+    /// whole multiple of the step nearest to 0.01 s (at least one step), so
+    /// any `dt_s` or `--dt` works; see [`FswSpec::steps_per_period`].
+    pub period_s: Option<f64>,
+    /// `actuator_latency_s`: sim-time delay before a command takes effect, s
+    /// (0 ..= 10, default 0.002): the command answering frame k acts from the
+    /// first step at or after t_k + latency.
+    pub actuator_latency_s: f64,
+    /// `timeout_s`: wall-clock silence of the FSW before it is declared lost, s
+    /// (0 < x <= 3600, default 2).
+    pub timeout_s: f64,
+    /// `handshake_timeout_s`: wall-clock wait for the FSW's handshake, s
+    /// (0 < x <= 3600, default 10).
+    pub handshake_timeout_s: f64,
+    /// `on_lost`: what the plant does when the FSW is lost (default abort).
+    pub on_lost: OnLost,
+    /// `deploy_altitude_m`: the FSW deploys below this height above ground, m
+    /// (0 ..= 86000; default `deployment.altitude_m` when the `[deployment]`
+    /// trigger is an altitude, else `initial.altitude_m`, i.e. at once).
+    pub deploy_altitude_m: f64,
+    /// `collective_deg` converted: collective held after deployment, rad
+    /// (default `rotor.collective_deg`, 0 without a rotor; inside the actuator range).
+    pub collective_hold_rad: f64,
+    /// `collective_min_deg` converted: lowest collective the actuator accepts,
+    /// rad (-45 ..= 45 deg, default -20 deg).
+    pub collective_min_rad: f64,
+    /// `collective_max_deg` converted: highest collective the actuator accepts,
+    /// rad (-45 ..= 45 deg, > collective_min_deg, default 20 deg).
+    pub collective_max_rad: f64,
+    /// `deploy_max_dynamic_pressure_pa`: deploy only below this dynamic
+    /// pressure, Pa (> 0, `inf` allowed, default infinite = no limit).
+    pub deploy_max_dynamic_pressure_pa: f64,
+    /// `backup_deploy_time_s`: backup deploy timer, s (>= 0, default 0 = none).
+    pub backup_deploy_time_s: f64,
+    /// `rotor_rpm_setpoint` converted: rotor speed set point, rad/s
+    /// (default 1000 rpm; rotor_rpm_min < setpoint < rotor_rpm_max).
+    pub rotor_speed_setpoint_radps: f64,
+    /// `rotor_rpm_min` converted: underspeed limit, rad/s (>= 0, default 600 rpm).
+    pub rotor_speed_min_radps: f64,
+    /// `rotor_rpm_max` converted: overspeed limit, rad/s (<= 10000 rpm, default 1500 rpm).
+    pub rotor_speed_max_radps: f64,
+    /// `flare`: flare before touchdown (default false).
+    pub flare_enabled: bool,
+    /// `flare_time_to_impact_s`: flare below this estimated time to impact, s
+    /// (0 < x <= 60, default 2).
+    pub flare_time_to_impact_s: f64,
+    /// `flare_collective_deg` converted: collective in the flare, rad
+    /// (default 10 deg; inside the actuator range).
+    pub flare_collective_rad: f64,
+}
+
+impl FswSpec {
+    /// Plant steps per FSW period for a step of `dt_s`: `period_s / dt_s` when
+    /// given (`None` if it is not a whole multiple), else the whole multiple
+    /// nearest to the default 0.01 s (at least 1).
+    pub fn steps_per_period(&self, dt_s: f64) -> Option<u64> {
+        match self.period_s {
+            Some(period_s) => super::fsw::steps_per_period(period_s, dt_s),
+            None => Some(super::fsw::default_steps_per_period(dt_s)),
+        }
+    }
+}
+
+/// `fsw.on_lost`: the plant's policy when the FSW is lost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnLost {
+    /// "abort": end the run with outcome `fsw_lost` (outputs complete to there).
+    Abort,
+    /// "hold": continue with the last valid command (and deploy at once if the
+    /// rotor is still stowed); a restarted FSW may rejoin with a new handshake.
+    Hold,
+}
+
+impl OnLost {
+    /// The key's value as written in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            OnLost::Abort => "abort",
+            OnLost::Hold => "hold",
+        }
+    }
+}
+
+/// `[faults]` table: faults the scenario injects.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FaultsSpec {
+    /// `fsw_kill_at_s`: at this sim time the loop asks its caller to kill the
+    /// FSW process (`LoopHooks::kill_fsw`), s (>= 0; default none).
+    pub fsw_kill_at_s: Option<f64>,
 }

@@ -1,0 +1,223 @@
+//! Validation of the `[fsw]` and `[faults]` tables.
+
+use super::check::{Checker, Limits};
+use super::error::{ScenarioError, ScenarioErrorKind};
+use super::raw::{RawFaults, RawFsw, RawOnLost};
+use super::spec::{
+    DeployTrigger, DeploymentSpec, FaultsSpec, FswSpec, InitialSpec, OnLost, RotorSpec,
+    SimulationSpec,
+};
+use crate::units::RADPS_PER_RPM;
+
+/// Default FSW period, s.
+pub const DEFAULT_FSW_PERIOD_S: f64 = 0.01;
+/// Default actuator latency, s.
+pub const DEFAULT_ACTUATOR_LATENCY_S: f64 = 0.002;
+/// Default FSW silence before it is declared lost, s.
+pub const DEFAULT_FSW_TIMEOUT_S: f64 = 2.0;
+/// Default wait for the FSW handshake, s.
+pub const DEFAULT_HANDSHAKE_TIMEOUT_S: f64 = 10.0;
+/// Default actuator range, deg.
+const DEFAULT_COLLECTIVE_RANGE_DEG: (f64, f64) = (-20.0, 20.0);
+/// Default rotor speed set point and limits, rpm.
+const DEFAULT_RPM: (f64, f64, f64) = (1000.0, 600.0, 1500.0);
+/// Default flare time to impact, s, and flare collective, deg.
+const DEFAULT_FLARE: (f64, f64) = (2.0, 10.0);
+/// Relative tolerance of "a whole multiple of dt".
+const MULTIPLE_TOLERANCE: f64 = 1e-6;
+
+/// Number of plant steps per FSW period when `period_s` is a whole multiple of
+/// `dt_s` (within a relative 1e-6), else `None`.
+pub fn steps_per_period(period_s: f64, dt_s: f64) -> Option<u64> {
+    let ratio = period_s / dt_s;
+    let n = ratio.round();
+    (n >= 1.0 && (ratio - n).abs() <= MULTIPLE_TOLERANCE * n && n < 1e12).then_some(n as u64)
+}
+
+/// Steps per period of the default period: the whole multiple of `dt_s`
+/// nearest to [`DEFAULT_FSW_PERIOD_S`], at least 1.
+pub fn default_steps_per_period(dt_s: f64) -> u64 {
+    let n = (DEFAULT_FSW_PERIOD_S / dt_s).round();
+    if n >= 1.0 { n as u64 } else { 1 }
+}
+
+/// The scenario context the `[fsw]` defaults come from.
+pub(crate) struct FswContext<'a> {
+    pub simulation: &'a SimulationSpec,
+    pub initial: &'a InitialSpec,
+    pub rotor: Option<&'a RotorSpec>,
+    pub deployment: Option<&'a DeploymentSpec>,
+}
+
+/// Validates `[fsw]` (absent: every default).
+pub(crate) fn build_fsw(
+    raw: Option<RawFsw>,
+    cx: &FswContext<'_>,
+    ck: &Checker<'_>,
+) -> Result<FswSpec, ScenarioError> {
+    let raw = raw.unwrap_or_default();
+    let period_s = build_period(raw.period_s, cx.simulation.dt_s, ck)?;
+    let actuator_latency_s = ck.number_or(
+        "fsw.actuator_latency_s",
+        raw.actuator_latency_s,
+        DEFAULT_ACTUATOR_LATENCY_S,
+        Limits::closed(0.0, 10.0, "s"),
+    )?;
+    let wait_limits = Limits::above_to(0.0, 3600.0, "s");
+    let timeout_s = ck.number_or(
+        "fsw.timeout_s",
+        raw.timeout_s,
+        DEFAULT_FSW_TIMEOUT_S,
+        wait_limits,
+    )?;
+    let handshake_timeout_s = ck.number_or(
+        "fsw.handshake_timeout_s",
+        raw.handshake_timeout_s,
+        DEFAULT_HANDSHAKE_TIMEOUT_S,
+        wait_limits,
+    )?;
+    let (collective_min_rad, collective_max_rad) =
+        build_actuator_range(raw.collective_min_deg, raw.collective_max_deg, ck)?;
+    let in_range = Limits::closed(
+        collective_min_rad.to_degrees(),
+        collective_max_rad.to_degrees(),
+        "deg (fsw.collective_min_deg ..= fsw.collective_max_deg)",
+    );
+    let default_hold_deg = cx.rotor.map_or(0.0, |r| r.collective_rad.to_degrees());
+    let hold_deg = ck.number_or("fsw.collective_deg", raw.collective_deg, default_hold_deg, in_range)?;
+    let flare_deg = ck.number_or(
+        "fsw.flare_collective_deg",
+        raw.flare_collective_deg,
+        DEFAULT_FLARE.1,
+        in_range,
+    )?;
+    let (setpoint, min, max) =
+        build_rpm(raw.rotor_rpm_setpoint, raw.rotor_rpm_min, raw.rotor_rpm_max, ck)?;
+    Ok(FswSpec {
+        period_s,
+        actuator_latency_s,
+        timeout_s,
+        handshake_timeout_s,
+        on_lost: match raw.on_lost.unwrap_or(RawOnLost::Abort) {
+            RawOnLost::Abort => OnLost::Abort,
+            RawOnLost::Hold => OnLost::Hold,
+        },
+        deploy_altitude_m: build_deploy_altitude(raw.deploy_altitude_m, cx, ck)?,
+        collective_hold_rad: hold_deg.to_radians(),
+        collective_min_rad,
+        collective_max_rad,
+        deploy_max_dynamic_pressure_pa: build_max_q(raw.deploy_max_dynamic_pressure_pa, ck)?,
+        backup_deploy_time_s: ck.number_or(
+            "fsw.backup_deploy_time_s",
+            raw.backup_deploy_time_s,
+            0.0,
+            Limits::closed(0.0, super::build::MAX_T_END_S, "s (0: no backup timer)"),
+        )?,
+        rotor_speed_setpoint_radps: setpoint * RADPS_PER_RPM,
+        rotor_speed_min_radps: min * RADPS_PER_RPM,
+        rotor_speed_max_radps: max * RADPS_PER_RPM,
+        flare_enabled: raw.flare.unwrap_or(false),
+        flare_time_to_impact_s: ck.number_or(
+            "fsw.flare_time_to_impact_s",
+            raw.flare_time_to_impact_s,
+            DEFAULT_FLARE.0,
+            Limits::above_to(0.0, 60.0, "s"),
+        )?,
+        flare_collective_rad: flare_deg.to_radians(),
+    })
+}
+
+fn build_period(
+    raw: Option<f64>,
+    dt_s: f64,
+    ck: &Checker<'_>,
+) -> Result<Option<f64>, ScenarioError> {
+    let key = "fsw.period_s";
+    let Some(period_s) = raw else {
+        return Ok(None);
+    };
+    let period_s = ck.number(key, period_s, Limits::closed(dt_s, 10.0, "s (>= simulation.dt_s)"))?;
+    if steps_per_period(period_s, dt_s).is_none() {
+        return Err(not_a_multiple(ck, key, period_s, dt_s));
+    }
+    Ok(Some(period_s))
+}
+
+/// The error of a period that is not a whole multiple of the step.
+pub(crate) fn not_a_multiple(ck: &Checker<'_>, key: &str, period_s: f64, dt_s: f64) -> ScenarioError {
+    let kind = ScenarioErrorKind::Inconsistent {
+        reason: format!(
+            "fsw.period_s = {period_s} s is not a whole multiple of simulation.dt_s = {dt_s} s"
+        ),
+        allowed: "fsw.period_s = n * simulation.dt_s for a whole n >= 1".to_owned(),
+    };
+    ck.error(key, kind)
+}
+
+fn build_actuator_range(
+    min_deg: Option<f64>,
+    max_deg: Option<f64>,
+    ck: &Checker<'_>,
+) -> Result<(f64, f64), ScenarioError> {
+    let limits = Limits::magnitude(45.0, "deg");
+    let (lo_default, hi_default) = DEFAULT_COLLECTIVE_RANGE_DEG;
+    let lo = ck.number_or("fsw.collective_min_deg", min_deg, lo_default, limits)?;
+    let hi_limits = Limits::above_to(lo, 45.0, "deg (> fsw.collective_min_deg)");
+    let hi = ck.number_or("fsw.collective_max_deg", max_deg, hi_default, hi_limits)?;
+    Ok((lo.to_radians(), hi.to_radians()))
+}
+
+fn build_rpm(
+    setpoint: Option<f64>,
+    min: Option<f64>,
+    max: Option<f64>,
+    ck: &Checker<'_>,
+) -> Result<(f64, f64, f64), ScenarioError> {
+    let (d_set, d_min, d_max) = DEFAULT_RPM;
+    let min = ck.number_or("fsw.rotor_rpm_min", min, d_min, Limits::from_below(0.0, 10_000.0, "rpm"))?;
+    let max_limits = Limits::above_to(min, 10_000.0, "rpm (> fsw.rotor_rpm_min)");
+    let max = ck.number_or("fsw.rotor_rpm_max", max, d_max.max(min + 1.0), max_limits)?;
+    let set_limits = Limits::closed(min, max, "rpm (fsw.rotor_rpm_min ..= fsw.rotor_rpm_max)");
+    let setpoint = ck.number_or(
+        "fsw.rotor_rpm_setpoint",
+        setpoint,
+        d_set.clamp(min, max),
+        set_limits,
+    )?;
+    Ok((setpoint, min, max))
+}
+
+fn build_deploy_altitude(
+    raw: Option<f64>,
+    cx: &FswContext<'_>,
+    ck: &Checker<'_>,
+) -> Result<f64, ScenarioError> {
+    let default_m = match cx.deployment.map(|d| d.trigger) {
+        Some(DeployTrigger::Altitude(h_m)) => h_m,
+        _ => cx.initial.altitude_m,
+    };
+    let limits = Limits::closed(0.0, super::build::MAX_ALTITUDE_M, "m above ground");
+    ck.number_or("fsw.deploy_altitude_m", raw, default_m, limits)
+}
+
+fn build_max_q(raw: Option<f64>, ck: &Checker<'_>) -> Result<f64, ScenarioError> {
+    let key = "fsw.deploy_max_dynamic_pressure_pa";
+    match raw {
+        None => Ok(f64::INFINITY),
+        Some(q) if q == f64::INFINITY => Ok(q),
+        Some(q) => ck.number(key, q, Limits::greater_than(0.0, "Pa (or inf: no limit)")),
+    }
+}
+
+/// Validates `[faults]` (absent: no faults).
+pub(crate) fn build_faults(
+    raw: Option<RawFaults>,
+    ck: &Checker<'_>,
+) -> Result<FaultsSpec, ScenarioError> {
+    let raw = raw.unwrap_or_default();
+    let fsw_kill_at_s = raw
+        .fsw_kill_at_s
+        .map(|t| ck.number("faults.fsw_kill_at_s", t, Limits::closed(0.0, super::build::MAX_T_END_S, "s")))
+        .transpose()?;
+    Ok(FaultsSpec { fsw_kill_at_s })
+}
