@@ -44,7 +44,9 @@ pub enum RejectReason {
         value: f64,
     },
     /// The collective lies outside the actuator range.
-    #[error("collective_cmd_rad {value_rad} rad is outside the actuator range {min_rad} ..= {max_rad} rad")]
+    #[error(
+        "collective_cmd_rad {value_rad} rad is outside the actuator range {min_rad} ..= {max_rad} rad"
+    )]
     CollectiveOutOfRange {
         /// The value received, rad.
         value_rad: f64,
@@ -133,14 +135,17 @@ impl PendingCommands {
         self.queue.push_back((effective_step, command));
     }
 
-    /// Removes every command due at or before `step` and returns the newest of them.
+    /// Removes every command due at or before `step` and returns the newest of
+    /// them, with `deploy` set when any of them requested deployment (the
+    /// request is latched, so it is never lost behind a newer command).
     pub fn take_due(&mut self, step: u64) -> Option<ValidCommand> {
-        let mut newest = None;
+        let mut newest: Option<ValidCommand> = None;
         while let Some(&(due, command)) = self.queue.front() {
             if due > step {
                 break;
             }
-            newest = Some(command);
+            let deploy = command.deploy || newest.is_some_and(|n| n.deploy);
+            newest = Some(ValidCommand { deploy, ..command });
             self.queue.pop_front();
         }
         newest
@@ -187,14 +192,39 @@ mod tests {
     #[test]
     fn each_bad_field_is_rejected_with_its_reason() {
         let check = |c: ActuatorCommand, last| validate_command(&c, &LIMITS, last).unwrap_err();
-        assert!(matches!(check(cmd(0, f64::NAN, 0), Some(0)), RejectReason::CollectiveNotFinite { .. }));
-        assert!(matches!(check(cmd(0, f64::INFINITY, 0), Some(0)), RejectReason::CollectiveNotFinite { .. }));
-        assert!(matches!(check(cmd(0, 0.31, 0), Some(0)), RejectReason::CollectiveOutOfRange { .. }));
-        assert!(matches!(check(cmd(0, -0.31, 0), Some(0)), RejectReason::CollectiveOutOfRange { .. }));
-        assert_eq!(check(cmd(0, 0.0, 2), Some(0)), RejectReason::BadDeployRequest { value: 2 });
-        assert!(matches!(check(cmd(5, 0.0, 0), Some(4)), RejectReason::UnknownSequence { echoed: 5, .. }));
-        assert!(matches!(check(cmd(0, 0.0, 0), None), RejectReason::UnknownSequence { .. }));
-        assert!(check(cmd(0, f64::NAN, 0), Some(0)).to_string().contains("not finite"));
+        assert!(matches!(
+            check(cmd(0, f64::NAN, 0), Some(0)),
+            RejectReason::CollectiveNotFinite { .. }
+        ));
+        assert!(matches!(
+            check(cmd(0, f64::INFINITY, 0), Some(0)),
+            RejectReason::CollectiveNotFinite { .. }
+        ));
+        assert!(matches!(
+            check(cmd(0, 0.31, 0), Some(0)),
+            RejectReason::CollectiveOutOfRange { .. }
+        ));
+        assert!(matches!(
+            check(cmd(0, -0.31, 0), Some(0)),
+            RejectReason::CollectiveOutOfRange { .. }
+        ));
+        assert_eq!(
+            check(cmd(0, 0.0, 2), Some(0)),
+            RejectReason::BadDeployRequest { value: 2 }
+        );
+        assert!(matches!(
+            check(cmd(5, 0.0, 0), Some(4)),
+            RejectReason::UnknownSequence { echoed: 5, .. }
+        ));
+        assert!(matches!(
+            check(cmd(0, 0.0, 0), None),
+            RejectReason::UnknownSequence { .. }
+        ));
+        assert!(
+            check(cmd(0, f64::NAN, 0), Some(0))
+                .to_string()
+                .contains("not finite")
+        );
     }
 
     #[test]
@@ -219,5 +249,14 @@ mod tests {
         q.push(5, a);
         q.push(5, b);
         assert_eq!(q.take_due(5), Some(b));
+        let deploy = validate_command(&cmd(1, 0.1, 1), &LIMITS, Some(1)).unwrap();
+        q.push(6, deploy);
+        q.push(6, b);
+        let due = q.take_due(6).unwrap();
+        assert!(
+            due.deploy,
+            "a deploy request is latched behind a newer command"
+        );
+        assert_eq!(due.collective_rad, b.collective_rad);
     }
 }

@@ -12,8 +12,8 @@ use crate::plant::forces::ForceReport;
 use crate::vehicle::VehicleState;
 use fsw_interface::SensorFrame;
 use fsw_interface::messages::{
-    DEPLOY_SWITCH_DEPLOYED, DEPLOY_SWITCH_STOWED, VALID_ALTIMETER, VALID_BARO,
-    VALID_DEPLOY_SWITCH, VALID_GNSS, VALID_IMU, VALID_PITCH_FEEDBACK, VALID_ROTOR_SPEED,
+    DEPLOY_SWITCH_DEPLOYED, DEPLOY_SWITCH_STOWED, VALID_ALTIMETER, VALID_BARO, VALID_DEPLOY_SWITCH,
+    VALID_GNSS, VALID_IMU, VALID_PITCH_FEEDBACK, VALID_ROTOR_SPEED,
 };
 
 /// Largest height above ground at which the altimeter has a valid range, m.

@@ -22,6 +22,24 @@ pub enum RunError {
     /// The plant could not be built.
     #[error(transparent)]
     Plant(#[from] PlantError),
+    /// The plant/FSW transport failed.
+    #[error("transport: {0}")]
+    Transport(#[from] fsw_interface::TransportError),
+    /// The FSW's handshake does not match ours (the message names the field).
+    #[error("FSW handshake rejected: {0}")]
+    Handshake(#[from] fsw_interface::HandshakeError),
+    /// No FSW handshake arrived in time.
+    #[error("no FSW handshake within fsw.handshake_timeout_s = {timeout_s} s")]
+    NoHandshake {
+        /// The wait, s.
+        timeout_s: f64,
+    },
+    /// The FSW went away before its handshake.
+    #[error("the FSW went away before its handshake")]
+    FswGoneBeforeHandshake,
+    /// The loop configuration is invalid (the message names the setting).
+    #[error("closed-loop configuration: {0}")]
+    Config(String),
 }
 
 /// Descriptive fields of the run copied into the summary.

@@ -84,15 +84,24 @@ pub(crate) fn build_fsw(
         "deg (fsw.collective_min_deg ..= fsw.collective_max_deg)",
     );
     let default_hold_deg = cx.rotor.map_or(0.0, |r| r.collective_rad.to_degrees());
-    let hold_deg = ck.number_or("fsw.collective_deg", raw.collective_deg, default_hold_deg, in_range)?;
+    let hold_deg = ck.number_or(
+        "fsw.collective_deg",
+        raw.collective_deg,
+        default_hold_deg,
+        in_range,
+    )?;
     let flare_deg = ck.number_or(
         "fsw.flare_collective_deg",
         raw.flare_collective_deg,
         DEFAULT_FLARE.1,
         in_range,
     )?;
-    let (setpoint, min, max) =
-        build_rpm(raw.rotor_rpm_setpoint, raw.rotor_rpm_min, raw.rotor_rpm_max, ck)?;
+    let (setpoint, min, max) = build_rpm(
+        raw.rotor_rpm_setpoint,
+        raw.rotor_rpm_min,
+        raw.rotor_rpm_max,
+        ck,
+    )?;
     Ok(FswSpec {
         period_s,
         actuator_latency_s,
@@ -136,7 +145,11 @@ fn build_period(
     let Some(period_s) = raw else {
         return Ok(None);
     };
-    let period_s = ck.number(key, period_s, Limits::closed(dt_s, 10.0, "s (>= simulation.dt_s)"))?;
+    let period_s = ck.number(
+        key,
+        period_s,
+        Limits::closed(dt_s, 10.0, "s (>= simulation.dt_s)"),
+    )?;
     if steps_per_period(period_s, dt_s).is_none() {
         return Err(not_a_multiple(ck, key, period_s, dt_s));
     }
@@ -144,7 +157,12 @@ fn build_period(
 }
 
 /// The error of a period that is not a whole multiple of the step.
-pub(crate) fn not_a_multiple(ck: &Checker<'_>, key: &str, period_s: f64, dt_s: f64) -> ScenarioError {
+pub(crate) fn not_a_multiple(
+    ck: &Checker<'_>,
+    key: &str,
+    period_s: f64,
+    dt_s: f64,
+) -> ScenarioError {
     let kind = ScenarioErrorKind::Inconsistent {
         reason: format!(
             "fsw.period_s = {period_s} s is not a whole multiple of simulation.dt_s = {dt_s} s"
@@ -174,7 +192,12 @@ fn build_rpm(
     ck: &Checker<'_>,
 ) -> Result<(f64, f64, f64), ScenarioError> {
     let (d_set, d_min, d_max) = DEFAULT_RPM;
-    let min = ck.number_or("fsw.rotor_rpm_min", min, d_min, Limits::from_below(0.0, 10_000.0, "rpm"))?;
+    let min = ck.number_or(
+        "fsw.rotor_rpm_min",
+        min,
+        d_min,
+        Limits::from_below(0.0, 10_000.0, "rpm"),
+    )?;
     let max_limits = Limits::above_to(min, 10_000.0, "rpm (> fsw.rotor_rpm_min)");
     let max = ck.number_or("fsw.rotor_rpm_max", max, d_max.max(min + 1.0), max_limits)?;
     let set_limits = Limits::closed(min, max, "rpm (fsw.rotor_rpm_min ..= fsw.rotor_rpm_max)");
@@ -217,7 +240,13 @@ pub(crate) fn build_faults(
     let raw = raw.unwrap_or_default();
     let fsw_kill_at_s = raw
         .fsw_kill_at_s
-        .map(|t| ck.number("faults.fsw_kill_at_s", t, Limits::closed(0.0, super::build::MAX_T_END_S, "s")))
+        .map(|t| {
+            ck.number(
+                "faults.fsw_kill_at_s",
+                t,
+                Limits::closed(0.0, super::build::MAX_T_END_S, "s"),
+            )
+        })
         .transpose()?;
     Ok(FaultsSpec { fsw_kill_at_s })
 }

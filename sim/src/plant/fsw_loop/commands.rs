@@ -1,0 +1,127 @@
+//! The plant's record of FSW commands: validation, latency queue, the held
+//! command and the FSW columns of telemetry.
+
+use crate::actuators::{
+    ActuatorLimits, PendingCommands, RejectReason, ValidCommand, validate_command,
+};
+use crate::telemetry::{EventLog, FswColumns, TelemetryError};
+use crate::units::RADPS_PER_RPM;
+use fsw_interface::{ActuatorCommand, FswTelemetry};
+
+/// `command_rejected` events written before further ones are only counted.
+pub const MAX_REJECT_EVENTS: u64 = 100;
+
+/// Commands received, pending and held.
+#[derive(Debug)]
+pub(super) struct CommandState {
+    limits: ActuatorLimits,
+    latency_steps: u64,
+    pending: PendingCommands,
+    columns: FswColumns,
+    last_mode: Option<u32>,
+    pub(super) rejected: u64,
+    pub(super) stale: u64,
+}
+
+impl CommandState {
+    pub(super) fn new(limits: ActuatorLimits, latency_steps: u64) -> Self {
+        Self {
+            limits,
+            latency_steps,
+            pending: PendingCommands::new(),
+            columns: FswColumns::default(),
+            last_mode: None,
+            rejected: 0,
+            stale: 0,
+        }
+    }
+
+    /// The FSW columns of the next telemetry row.
+    pub(super) fn columns(&self) -> FswColumns {
+        self.columns
+    }
+
+    /// Validates `command` (received at step `step`, sim time `t_s`, with
+    /// `last_published` the newest frame); a valid one is queued to act
+    /// `latency_steps` after `reference_step`. Returns it when valid.
+    pub(super) fn receive(
+        &mut self,
+        command: &ActuatorCommand,
+        last_published: Option<u64>,
+        reference_step: u64,
+        t_s: f64,
+        events: &mut EventLog,
+    ) -> Result<Option<ValidCommand>, TelemetryError> {
+        match validate_command(command, &self.limits, last_published) {
+            Ok(valid) => {
+                self.accept(valid, reference_step, t_s, events)?;
+                Ok(Some(valid))
+            }
+            Err(reason) => {
+                self.reject(&reason, t_s, events)?;
+                Ok(None)
+            }
+        }
+    }
+
+    fn accept(
+        &mut self,
+        valid: ValidCommand,
+        reference_step: u64,
+        t_s: f64,
+        events: &mut EventLog,
+    ) -> Result<(), TelemetryError> {
+        self.pending
+            .push(reference_step + self.latency_steps, valid);
+        self.columns.cmd_collective_deg = valid.collective_rad.to_degrees();
+        self.columns.cmd_deploy = f64::from(u8::from(valid.deploy));
+        self.columns.cmd_seq = valid.echoed_sequence as f64;
+        self.columns.fsw_mode = f64::from(valid.fsw_mode);
+        if self.last_mode != Some(valid.fsw_mode) {
+            self.last_mode = Some(valid.fsw_mode);
+            let detail = format!("mode {} (frame {})", valid.fsw_mode, valid.echoed_sequence);
+            events.record(t_s, "fsw_mode", &detail)?;
+        }
+        Ok(())
+    }
+
+    fn reject(
+        &mut self,
+        reason: &RejectReason,
+        t_s: f64,
+        events: &mut EventLog,
+    ) -> Result<(), TelemetryError> {
+        self.rejected += 1;
+        if self.rejected <= MAX_REJECT_EVENTS {
+            let mut detail = format!("{reason}; last valid command holds");
+            if self.rejected == MAX_REJECT_EVENTS {
+                detail.push_str(
+                    "; further rejections only counted (summary timing.rejected_commands)",
+                );
+            }
+            events.record(t_s, "command_rejected", &detail)?;
+        }
+        Ok(())
+    }
+
+    /// Notes FSW telemetry for the FSW columns.
+    pub(super) fn note_telemetry(&mut self, t: &FswTelemetry) {
+        let c = &mut self.columns;
+        c.fsw_alt_est_m = finite_or_zero(t.estimated_altitude_m);
+        c.fsw_vz_est_mps = finite_or_zero(t.estimated_vertical_speed_up_mps);
+        c.fsw_q_est_pa = finite_or_zero(t.estimated_dynamic_pressure_pa);
+        c.fsw_rpm_setpoint_rpm = finite_or_zero(t.rotor_speed_setpoint_radps / RADPS_PER_RPM);
+        c.fsw_integrator_deg = finite_or_zero(t.controller_integrator_rad.to_degrees());
+    }
+
+    /// The command acting from step `step` on, if one becomes due now.
+    pub(super) fn take_due(&mut self, step: u64) -> Option<ValidCommand> {
+        self.pending.take_due(step)
+    }
+}
+
+/// FSW telemetry is logged, never used by the physics; a non-finite estimate
+/// is logged as 0 so no NaN reaches telemetry.csv.
+fn finite_or_zero(x: f64) -> f64 {
+    if x.is_finite() { x } else { 0.0 }
+}

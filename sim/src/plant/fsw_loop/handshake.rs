@@ -1,0 +1,124 @@
+//! The plant's handshake: built from the scenario's `[fsw]` section, sent
+//! before step 0, answered by the FSW and checked field by field.
+
+use super::{LoopHooks, WAIT_SLICE};
+use crate::plant::run::RunError;
+use crate::plant::summary::HandshakeSummary;
+use crate::scenario::FswSpec;
+use fsw_interface::messages::{HANDSHAKE_FLAG_END_OF_RUN, ROLE_PLANT};
+use fsw_interface::{Handshake, PeerStatus, PlantLink};
+use std::time::{Duration, Instant};
+
+/// Integer rates of the loop, ns.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LoopRates {
+    pub dt_ns: u64,
+    pub period_ns: u64,
+    pub latency_ns: u64,
+    pub timeout_ns: u64,
+}
+
+/// The plant's opening handshake.
+pub(super) fn plant_handshake(
+    run_id: &str,
+    rates: &LoopRates,
+    fsw: &FswSpec,
+    ground_pressure_pa: f64,
+) -> Result<Handshake, RunError> {
+    let mut hs = Handshake::new(
+        ROLE_PLANT,
+        run_id,
+        rates.dt_ns,
+        rates.period_ns,
+        rates.latency_ns,
+    )
+    .map_err(|e| RunError::Config(format!("run id {run_id:?}: {e}")))?;
+    hs.peer_timeout_ns = rates.timeout_ns;
+    hs.ground_pressure_pa = ground_pressure_pa;
+    hs.deploy_altitude_m = fsw.deploy_altitude_m;
+    hs.deploy_max_dynamic_pressure_pa = fsw.deploy_max_dynamic_pressure_pa;
+    hs.backup_deploy_time_s = fsw.backup_deploy_time_s;
+    hs.collective_hold_rad = fsw.collective_hold_rad;
+    hs.collective_min_rad = fsw.collective_min_rad;
+    hs.collective_max_rad = fsw.collective_max_rad;
+    hs.rotor_speed_setpoint_radps = fsw.rotor_speed_setpoint_radps;
+    hs.rotor_speed_min_radps = fsw.rotor_speed_min_radps;
+    hs.rotor_speed_max_radps = fsw.rotor_speed_max_radps;
+    hs.flare_time_to_impact_s = fsw.flare_time_to_impact_s;
+    hs.flare_collective_rad = fsw.flare_collective_rad;
+    hs.flare_enabled = u32::from(fsw.flare_enabled);
+    Ok(hs)
+}
+
+/// The end-of-run handshake (ours with [`HANDSHAKE_FLAG_END_OF_RUN`]).
+pub(super) fn end_of_run(ours: &Handshake) -> Handshake {
+    Handshake {
+        flags: ours.flags | HANDSHAKE_FLAG_END_OF_RUN,
+        ..*ours
+    }
+}
+
+/// How the wait for the FSW's handshake ended.
+pub(super) enum HandshakeWait {
+    /// A compatible handshake.
+    Accepted(Box<Handshake>),
+    /// Stop requested while waiting.
+    Interrupted,
+}
+
+/// Waits up to `timeout` for the FSW's handshake, in slices of
+/// [`WAIT_SLICE`] checking `hooks.stop_requested()` and the peer.
+pub(super) fn await_fsw_handshake<L: PlantLink>(
+    link: &mut L,
+    ours: &Handshake,
+    timeout: Duration,
+    hooks: &dyn LoopHooks,
+) -> Result<HandshakeWait, RunError> {
+    let deadline = Instant::now() + timeout;
+    loop {
+        let slice = WAIT_SLICE.min(deadline.saturating_duration_since(Instant::now()));
+        if let Some(theirs) = link.receive_handshake(slice)? {
+            ours.check_compatible(&theirs)?;
+            return Ok(HandshakeWait::Accepted(Box::new(theirs)));
+        }
+        if hooks.stop_requested() {
+            return Ok(HandshakeWait::Interrupted);
+        }
+        if link.peer_status()? == PeerStatus::Gone {
+            return Err(RunError::FswGoneBeforeHandshake);
+        }
+        if Instant::now() >= deadline {
+            return Err(RunError::NoHandshake {
+                timeout_s: timeout.as_secs_f64(),
+            });
+        }
+    }
+}
+
+/// The summary record of an accepted FSW handshake.
+pub(super) fn summarize(theirs: &Handshake, count: u32) -> HandshakeSummary {
+    HandshakeSummary {
+        interface_version: theirs.interface_version,
+        run_id: theirs.run_id_str().unwrap_or("").to_string(),
+        plant_dt_ns: theirs.plant_dt_ns,
+        fsw_period_ns: theirs.fsw_period_ns,
+        actuator_latency_ns: theirs.actuator_latency_ns,
+        peer_timeout_ns: theirs.peer_timeout_ns,
+        deploy_altitude_m: theirs.deploy_altitude_m,
+        collective_hold_deg: theirs.collective_hold_rad.to_degrees(),
+        count,
+    }
+}
+
+/// The `handshake` event's detail.
+pub(super) fn describe(theirs: &Handshake) -> String {
+    format!(
+        "FSW interface v{} run {} period {} ns latency {} ns deploy below {} m hold {:.3} deg",
+        theirs.interface_version,
+        theirs.run_id_str().unwrap_or("?"),
+        theirs.fsw_period_ns,
+        theirs.actuator_latency_ns,
+        theirs.deploy_altitude_m,
+        theirs.collective_hold_rad.to_degrees()
+    )
+}
