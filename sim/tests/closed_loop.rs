@@ -32,15 +32,25 @@ fn lands_and_deploys_within_one_frame_plus_latency_of_the_crossing() {
     let crossing_s = rows.iter().find(|r| r[alt] <= 55.0).expect("crossing")[t];
     let deploy_s = summary.deploy_time_s.expect("deployed");
     let (period_s, latency_s, dt_s) = (0.01, 0.002, 0.001);
-    assert!(deploy_s >= crossing_s + latency_s - 1e-9, "{deploy_s} vs {crossing_s}");
-    assert!(deploy_s <= crossing_s + period_s + latency_s + dt_s, "{deploy_s} vs {crossing_s}");
+    assert!(
+        deploy_s >= crossing_s + latency_s - 1e-9,
+        "{deploy_s} vs {crossing_s}"
+    );
+    assert!(
+        deploy_s <= crossing_s + period_s + latency_s + dt_s,
+        "{deploy_s} vs {crossing_s}"
+    );
     // The open-loop [deployment] trigger (t = 1 s exactly) was not used.
     assert!(deploy_s > 1.0 + 1e-9, "{deploy_s}");
     let fraction = column(&header, "deploy_fraction");
     let first_open = rows.iter().find(|r| r[fraction] > 0.0).expect("opens")[t];
     assert!(first_open > deploy_s - 1e-9);
     // Frames: one per period up to touchdown; timing.csv has a row per frame.
-    let timing_rows = std::fs::read_to_string(dir.join("timing.csv")).unwrap().lines().count() - 1;
+    let timing_rows = std::fs::read_to_string(dir.join("timing.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
     assert_eq!(timing_rows as u64, timing.frames);
     let expected_frames = (summary.steps as f64 / 10.0).ceil() as u64;
     assert_eq!(timing.frames, expected_frames);
@@ -55,7 +65,11 @@ fn lands_and_deploys_within_one_frame_plus_latency_of_the_crossing() {
     assert!(rows[0][alt_est] == 60.0 && last[alt_est] < 1.0);
     let events = events(&dir);
     assert!(events.iter().any(|e| e.1 == "handshake"));
-    assert!(events.iter().any(|e| e.1 == "fsw_mode" && e.2.starts_with("mode 2")));
+    assert!(
+        events
+            .iter()
+            .any(|e| e.1 == "fsw_mode" && e.2.starts_with("mode 2"))
+    );
     assert!(events.iter().any(|e| e.1 == "deploy"));
 }
 
@@ -80,7 +94,11 @@ fn closed_loop_with_the_open_loop_inputs_matches_the_open_loop_trajectory() {
     // Open loop deploys at t = 1 s with collective -10 deg; the FSW commands the
     // same with zero latency, so the release falls on the same step.
     let text = edit(SCENARIO, "t_end_s = 60.0", "t_end_s = 4.0");
-    let text = edit(&text, "actuator_latency_s = 0.002", "actuator_latency_s = 0.0");
+    let text = edit(
+        &text,
+        "actuator_latency_s = 0.002",
+        "actuator_latency_s = 0.0",
+    );
     let (open, open_dir) = open_loop(&text, "match-open");
     let at_one_second: Behaviour = Box::new(|frame, hs| {
         let deploy = frame.sim_time_ns >= 1_000_000_000;
@@ -95,19 +113,36 @@ fn closed_loop_with_the_open_loop_inputs_matches_the_open_loop_trajectory() {
     assert_eq!(h_open, h_closed);
     assert_eq!(rows_open.len(), rows_closed.len());
     for (a, b) in rows_open.iter().zip(&rows_closed) {
-        assert_eq!(a[..PHYSICS_COLUMNS], b[..PHYSICS_COLUMNS], "row at t = {}", a[0]);
+        assert_eq!(
+            a[..PHYSICS_COLUMNS],
+            b[..PHYSICS_COLUMNS],
+            "row at t = {}",
+            a[0]
+        );
     }
     // Open loop leaves the FSW columns at zero.
-    assert!(rows_open.iter().all(|r| r[PHYSICS_COLUMNS..].iter().all(|&v| v == 0.0)));
+    assert!(
+        rows_open
+            .iter()
+            .all(|r| r[PHYSICS_COLUMNS..].iter().all(|&v| v == 0.0))
+    );
     assert_eq!(closed.peak_rotor_rpm, open.peak_rotor_rpm);
 }
 
 #[test]
 fn a_collective_step_takes_effect_exactly_one_latency_later() {
     let text = edit(SCENARIO, "t_end_s = 60.0", "t_end_s = 0.7");
-    let text = edit(&text, "actuator_latency_s = 0.002", "actuator_latency_s = 0.003");
+    let text = edit(
+        &text,
+        "actuator_latency_s = 0.002",
+        "actuator_latency_s = 0.003",
+    );
     let step_at_half_second: Behaviour = Box::new(|frame, _| {
-        let collective_deg: f64 = if frame.sim_time_ns >= 500_000_000 { -5.0 } else { -8.0 };
+        let collective_deg: f64 = if frame.sim_time_ns >= 500_000_000 {
+            -5.0
+        } else {
+            -8.0
+        };
         Reply::Commands(vec![command(frame, collective_deg.to_radians(), false, 1)])
     });
     let (result, dir) = TestRun::new(&text, "latency").run(step_at_half_second);
@@ -143,7 +178,11 @@ fn a_handshake_with_the_wrong_run_id_is_an_error_naming_run_id() {
         }
         other => panic!("expected a handshake error, got {other:?}"),
     }
-    assert!(events(&dir).iter().any(|e| e.1 == "handshake_failed" && e.2.contains("run_id")));
+    assert!(
+        events(&dir)
+            .iter()
+            .any(|e| e.1 == "handshake_failed" && e.2.contains("run_id"))
+    );
 }
 
 #[test]

@@ -78,11 +78,20 @@ pub enum Reply {
 pub type Behaviour = Box<dyn FnMut(&SensorFrame, &Handshake) -> Reply + Send>;
 
 /// A command answering `frame`.
-pub fn command(frame: &SensorFrame, collective_rad: f64, deploy: bool, mode: u32) -> ActuatorCommand {
+pub fn command(
+    frame: &SensorFrame,
+    collective_rad: f64,
+    deploy: bool,
+    mode: u32,
+) -> ActuatorCommand {
     ActuatorCommand {
         echoed_sequence: frame.sequence,
         collective_cmd_rad: collective_rad,
-        deploy_request: if deploy { DEPLOY_REQUEST_DEPLOY } else { DEPLOY_REQUEST_NONE },
+        deploy_request: if deploy {
+            DEPLOY_REQUEST_DEPLOY
+        } else {
+            DEPLOY_REQUEST_NONE
+        },
         fsw_mode: mode,
         ..ActuatorCommand::default()
     }
@@ -219,7 +228,15 @@ impl<'a> TestRun<'a> {
             Some(h) => h,
             None => &mut no_hooks,
         };
-        let result = run_closed_loop(plant, &mut plant_link, info(&sc), &config, hooks, &dir, |_| {});
+        let result = run_closed_loop(
+            plant,
+            &mut plant_link,
+            info(&sc),
+            &config,
+            hooks,
+            &dir,
+            |_| {},
+        );
         drop(plant_link);
         fsw.join().expect("FSW thread");
         (result, dir)
@@ -238,17 +255,30 @@ pub fn open_loop(text: &str, tag: &str) -> (Summary, PathBuf) {
 /// `telemetry.csv` of `dir`: header and rows.
 pub fn telemetry(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut reader = csv::Reader::from_path(dir.join("telemetry.csv")).expect("telemetry.csv");
-    let header = reader.headers().expect("header").iter().map(str::to_string).collect();
+    let header = reader
+        .headers()
+        .expect("header")
+        .iter()
+        .map(str::to_string)
+        .collect();
     let rows = reader
         .records()
-        .map(|r| r.expect("row").iter().map(|v| v.parse::<f64>().expect("number")).collect())
+        .map(|r| {
+            r.expect("row")
+                .iter()
+                .map(|v| v.parse::<f64>().expect("number"))
+                .collect()
+        })
         .collect();
     (header, rows)
 }
 
 /// Index of column `name`.
 pub fn column(header: &[String], name: &str) -> usize {
-    header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
 }
 
 /// `events.csv` of `dir`, as (t_s, event, detail).
@@ -258,7 +288,11 @@ pub fn events(dir: &Path) -> Vec<(f64, String, String)> {
         .records()
         .map(|r| {
             let r = r.expect("event row");
-            (r[0].parse().expect("t_s"), r[1].to_string(), r[2].to_string())
+            (
+                r[0].parse().expect("t_s"),
+                r[1].to_string(),
+                r[2].to_string(),
+            )
         })
         .collect()
 }
