@@ -157,12 +157,7 @@ fn build_period(
 }
 
 /// The error of a period that is not a whole multiple of the step.
-pub(crate) fn not_a_multiple(
-    ck: &Checker<'_>,
-    key: &str,
-    period_s: f64,
-    dt_s: f64,
-) -> ScenarioError {
+fn not_a_multiple(ck: &Checker<'_>, key: &str, period_s: f64, dt_s: f64) -> ScenarioError {
     let kind = ScenarioErrorKind::Inconsistent {
         reason: format!(
             "fsw.period_s = {period_s} s is not a whole multiple of simulation.dt_s = {dt_s} s"
@@ -249,4 +244,120 @@ pub(crate) fn build_faults(
         })
         .transpose()?;
     Ok(FaultsSpec { fsw_kill_at_s })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{OnLost, Overrides, Scenario, ScenarioError, parse_scenario};
+    use std::path::Path;
+
+    const BASE: &str = "[simulation]\nt_end_s = 10.0\n[initial]\naltitude_m = 100.0\n\
+        [vehicle]\npayload_mass_kg = 20.0\ninertia_kgm2 = [0.3, 0.3, 0.2]\ndrag_cd = 0.8\n\
+        drag_area_m2 = 0.03\n[rotor]\nblades = 3\nradius_m = 1.0\nroot_cutout_m = 0.1\n\
+        chord_root_m = 0.17\ncollective_deg = -10.0\nairfoil = \"naca0012\"\nblade_mass_kg = 0.4\n";
+
+    fn parse(extra: &str) -> Result<Scenario, ScenarioError> {
+        parse_scenario(&format!("{BASE}{extra}"), Path::new("f.toml"))
+    }
+
+    fn error(extra: &str, key: &str, needle: &str) {
+        let err = parse(extra).expect_err("must fail");
+        let msg = err.to_string();
+        assert_eq!(err.key, key, "{msg}");
+        assert!(msg.contains("f.toml") && msg.contains(needle), "{msg}");
+    }
+
+    #[test]
+    fn defaults_without_an_fsw_table() {
+        let sc = parse("").unwrap();
+        let f = sc.fsw;
+        assert_eq!(f.period_s, None);
+        assert_eq!(f.steps_per_period(0.001), Some(10));
+        assert_eq!(f.steps_per_period(0.05), Some(1));
+        assert_eq!(
+            (f.actuator_latency_s, f.timeout_s, f.handshake_timeout_s),
+            (0.002, 2.0, 10.0)
+        );
+        assert_eq!(f.on_lost, OnLost::Abort);
+        assert_eq!(f.deploy_altitude_m, 100.0);
+        assert!((f.collective_hold_rad - (-10f64).to_radians()).abs() < 1e-15);
+        assert_eq!(f.deploy_max_dynamic_pressure_pa, f64::INFINITY);
+        assert!(f.rotor_speed_min_radps < f.rotor_speed_setpoint_radps);
+        assert!(f.rotor_speed_setpoint_radps < f.rotor_speed_max_radps);
+        assert_eq!(sc.faults.fsw_kill_at_s, None);
+    }
+
+    #[test]
+    fn given_values_are_converted() {
+        let sc = parse(
+            "[fsw]\nperiod_s = 0.02\non_lost = \"hold\"\ncollective_deg = 5.0\n\
+             deploy_max_dynamic_pressure_pa = inf\n[faults]\nfsw_kill_at_s = 3.0\n",
+        )
+        .unwrap();
+        assert_eq!(sc.fsw.steps_per_period(0.001), Some(20));
+        assert_eq!(sc.fsw.steps_per_period(0.003), None);
+        assert_eq!(sc.fsw.on_lost, OnLost::Hold);
+        assert!((sc.fsw.collective_hold_rad - 5f64.to_radians()).abs() < 1e-15);
+        assert_eq!(sc.faults.fsw_kill_at_s, Some(3.0));
+    }
+
+    #[test]
+    fn bad_values_name_the_key_and_the_allowed_range() {
+        error(
+            "[fsw]\nperiod_s = 0.0105\n",
+            "fsw.period_s",
+            "whole multiple",
+        );
+        error(
+            "[fsw]\nperiod_s = 0.0001\n",
+            "fsw.period_s",
+            "0.001 <= x <= 10",
+        );
+        error(
+            "[fsw]\nactuator_latency_s = -1.0\n",
+            "fsw.actuator_latency_s",
+            "0 <= x <= 10",
+        );
+        error("[fsw]\ntimeout_s = 0.0\n", "fsw.timeout_s", "0 < x <= 3600");
+        error(
+            "[fsw]\ncollective_deg = 30.0\n",
+            "fsw.collective_deg",
+            "-20 <= x <= 20",
+        );
+        error(
+            "[fsw]\ncollective_max_deg = -30.0\n",
+            "fsw.collective_max_deg",
+            "> fsw.collective_min_deg",
+        );
+        error(
+            "[fsw]\ndeploy_max_dynamic_pressure_pa = 0.0\n",
+            "fsw.deploy_max_dynamic_pressure_pa",
+            "0 < x",
+        );
+        error(
+            "[fsw]\nrotor_rpm_setpoint = 100.0\n",
+            "fsw.rotor_rpm_setpoint",
+            "rpm",
+        );
+        error("[fsw]\non_lost = \"retry\"\n", "fsw.on_lost", "abort");
+        error("[fsw]\nperiod = 0.01\n", "fsw.period", "unknown field");
+        error(
+            "[faults]\nfsw_kill_at_s = -1.0\n",
+            "faults.fsw_kill_at_s",
+            "0 <= x",
+        );
+    }
+
+    #[test]
+    fn a_dt_override_keeps_the_open_loop_working() {
+        let sc = parse("[fsw]\nperiod_s = 0.01\n").unwrap();
+        let odd = Overrides {
+            dt_s: Some(0.003),
+            ..Overrides::default()
+        };
+        let sc = sc.with_overrides(odd).unwrap();
+        assert_eq!(sc.fsw.steps_per_period(sc.simulation.dt_s), None);
+        let defaulted = parse("").unwrap().with_overrides(odd).unwrap();
+        assert_eq!(defaulted.fsw.steps_per_period(0.003), Some(3));
+    }
 }

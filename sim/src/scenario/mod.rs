@@ -194,7 +194,10 @@ impl Scenario {
 
     /// Sets the time step, s, checked against 1e-5 ..= 0.09 and against
     /// `t_end_s` (error key `--dt`). A step longer than `log_interval_s`
-    /// makes the plant log every step.
+    /// makes the plant log every step. An explicit `fsw.period_s` is not
+    /// re-checked here (the open loop ignores it): the closed loop refuses a
+    /// period that is not a whole multiple of the new step
+    /// ([`FswSpec::steps_per_period`] is `None`).
     pub fn set_dt_s(&mut self, dt_s: f64) -> Result<(), ScenarioError> {
         let ck = Checker::new(&self.source_path, "", None);
         let dt_s = ck.number("--dt", dt_s, build::dt_limits())?;
@@ -203,11 +206,7 @@ impl Scenario {
             let allowed = format!("x <= simulation.t_end_s = {} s", sim.t_end_s);
             return Err(ck.out_of_range("--dt", dt_s, allowed));
         }
-        if let Some(period_s) = self.fsw.period_s
-            && steps_per_period(period_s, dt_s).is_none()
-        {
-            return Err(fsw::not_a_multiple(&ck, "--dt", period_s, dt_s));
-        }
+
         self.simulation.dt_s = dt_s;
         Ok(())
     }
