@@ -3,10 +3,30 @@
 //! It sees the world only through `fsw_interface` messages and a
 //! [`fsw_interface::FswLink`], so the same code runs as the `fsw` process (shared
 //! memory) or in a thread of the plant (in-process transport).
+//!
+//! Modules: [`baro`] (US76 pressure altitude), [`estimator`] (height and
+//! vertical speed), [`sequencer`] (the [`Mode`] state machine), [`control`]
+//! (actuator demands), [`flight`] (one cycle: frame in, telemetry and command
+//! out), [`params`] (the handshake's FSW parameters), [`app`] (the loop over a
+//! link: handshake, frames, end of run, plant loss, stop).
+//!
+//! Conventions: SI units (m, s, Pa, rad), times in ns as in the messages,
+//! vertical speed positive up.
 
 pub mod app;
+pub mod baro;
+pub mod control;
+pub mod estimator;
+pub mod flight;
+pub mod params;
+pub mod sequencer;
 
-pub use app::{FswError, FswExit, FswOptions, run_flight_software};
+pub use app::{
+    FswError, FswExit, FswOptions, FswRunReport, PlantLoss, run_flight_software,
+    run_flight_software_with_report,
+};
+pub use params::{FswParameters, ParameterError};
+pub use sequencer::Mode;
 
 /// Interface version this flight software speaks.
 pub fn interface_version() -> u32 {
