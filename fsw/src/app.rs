@@ -118,6 +118,7 @@ impl FswError {
         match self {
             FswError::Handshake(_)
             | FswError::RunId(_)
+            | FswError::Transport(TransportError::RunId(_))
             | FswError::Parameters(_)
             | FswError::Setup(_) => 2,
             FswError::Transport(_) | FswError::NoPlant(_) => 1,

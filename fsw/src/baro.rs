@@ -306,7 +306,10 @@ mod tests {
         for (z_m, p_pa) in GEOMETRIC_TABLE {
             let got = atmosphere.pressure_pa(z_m).unwrap();
             // Half a unit of the fifth printed digit.
-            assert!(relative_error(got, p_pa) < 6e-5, "{z_m} m: {got} Pa vs {p_pa}");
+            assert!(
+                relative_error(got, p_pa) < 6e-5,
+                "{z_m} m: {got} Pa vs {p_pa}"
+            );
         }
     }
 
@@ -318,7 +321,10 @@ mod tests {
             // 6e-5 relative pressure is at most 0.6 scale-height parts in 1e4: < 1 m
             // below 20 km, a few m above.
             let tolerance_m = 1.0 + 1e-4 * z_m.abs();
-            assert!((got_m - z_m).abs() < tolerance_m, "{p_pa} Pa: {got_m} m vs {z_m}");
+            assert!(
+                (got_m - z_m).abs() < tolerance_m,
+                "{p_pa} Pa: {got_m} m vs {z_m}"
+            );
         }
     }
 
@@ -330,7 +336,10 @@ mod tests {
             assert!((got_m - h_m).abs() < 0.05, "{p_pa} Pa: {got_m} m' vs {h_m}");
             let z_m = geometric_from_geopotential_m(h_m);
             let forward_pa = atmosphere.pressure_pa(z_m).unwrap();
-            assert!(relative_error(forward_pa, p_pa) < 1e-6, "{h_m} m': {forward_pa}");
+            assert!(
+                relative_error(forward_pa, p_pa) < 1e-6,
+                "{h_m} m': {forward_pa}"
+            );
         }
     }
 
@@ -341,7 +350,10 @@ mod tests {
         while z_m <= MAX_ALTITUDE_M {
             let p_pa = atmosphere.pressure_pa(z_m).unwrap();
             let back_m = atmosphere.geometric_altitude_m(p_pa).unwrap();
-            assert!((back_m - z_m).abs() < 1e-6, "{z_m} m -> {p_pa} Pa -> {back_m} m");
+            assert!(
+                (back_m - z_m).abs() < 1e-6,
+                "{z_m} m -> {p_pa} Pa -> {back_m} m"
+            );
             z_m += 250.0;
         }
     }

@@ -36,7 +36,9 @@ impl Default for EstimatorGains {
 
 /// Gains that would make the filter unstable or meaningless.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("alpha-beta gains alpha {alpha}, beta {beta} are outside 0 < alpha <= 1, 0 < beta < 4 - 2 alpha")]
+#[error(
+    "alpha-beta gains alpha {alpha}, beta {beta} are outside 0 < alpha <= 1, 0 < beta < 4 - 2 alpha"
+)]
 pub struct GainsError {
     /// The rejected alpha.
     pub alpha: f64,
@@ -227,7 +229,10 @@ mod tests {
         assert!((e.height_above_ground_m - truth_m).abs() < 1e-3, "{e:?}");
         assert!((e.vertical_speed_up_mps + 40.0).abs() < 1e-3, "{e:?}");
         // rho at ~2600 m is about 0.95 kg/m^3: q = rho 40^2 / 2 ~ 760 Pa.
-        assert!((700.0..820.0).contains(&e.vertical_dynamic_pressure_pa), "{e:?}");
+        assert!(
+            (700.0..820.0).contains(&e.vertical_dynamic_pressure_pa),
+            "{e:?}"
+        );
     }
 
     #[test]
@@ -265,12 +270,21 @@ mod tests {
         assert!(e.vertical_speed_up_mps.is_finite());
         assert_eq!(e.vertical_speed_up_mps, 0.0);
         let back = est.update(0, Some(atmosphere.pressure_pa(1_000.0).unwrap()));
-        assert!((back.height_above_ground_m - 1_000.0).abs() < 1e-6, "restart");
+        assert!(
+            (back.height_above_ground_m - 1_000.0).abs() < 1e-6,
+            "restart"
+        );
     }
 
     #[test]
     fn unstable_gains_are_rejected() {
-        for (alpha, beta) in [(0.0, 0.1), (1.5, 0.1), (0.5, 0.0), (0.5, 3.0), (f64::NAN, 0.1)] {
+        for (alpha, beta) in [
+            (0.0, 0.1),
+            (1.5, 0.1),
+            (0.5, 0.0),
+            (0.5, 3.0),
+            (f64::NAN, 0.1),
+        ] {
             assert!(EstimatorGains { alpha, beta }.validate().is_err());
         }
         assert!(EstimatorGains::default().validate().is_ok());

@@ -70,9 +70,7 @@ impl FlightComputer {
 
     /// Runs one cycle on `frame`.
     pub fn cycle(&mut self, frame: &SensorFrame) -> CycleOutput {
-        let baro_pa = frame
-            .is_valid(VALID_BARO)
-            .then_some(frame.baro_pressure_pa);
+        let baro_pa = frame.is_valid(VALID_BARO).then_some(frame.baro_pressure_pa);
         let estimate = self.estimator.update(frame.sim_time_ns, baro_pa);
         let input = SequencerInput {
             estimate,

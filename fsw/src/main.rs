@@ -1,10 +1,161 @@
-//! The `fsw` process. Until the flight-software-in-the-loop issue lands it only
-//! reports its interface version; `sim run --fsw none` runs the plant open loop.
+//! The `fsw` process: the reference flight software over the shared-memory link.
+//!
+//! Exit codes: 0 end of run, 3 plant lost, 130 terminated (SIGINT/SIGTERM),
+//! 2 bad arguments or handshake/parameter mismatch, 1 other errors.
 
-fn main() -> anyhow::Result<()> {
+use clap::{Parser, ValueEnum};
+use fsw::{FswError, FswOptions, FswRunReport, run_flight_software_with_report};
+use fsw_interface::shm::{ShmConfig, ShmFswLink};
+use fsw_interface::{WaitPolicy, validate_run_id};
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// Exit code for bad arguments (clap uses the same).
+const EXIT_BAD_ARGUMENTS: u8 = 2;
+/// Exit code for any other failure.
+const EXIT_OTHER_ERROR: u8 = 1;
+
+const PARAMETERS_HELP: &str = "\
+PARAMETERS FROM THE PLANT'S HANDSHAKE (the scenario's [fsw] section; no flags):
+  ground_pressure_pa         static pressure at the landing site (QFE), Pa:
+                             barometric height = h(p) - h(ground), US76
+  deploy_altitude_m          deploy when the estimated height falls below it, m
+  backup_deploy_time_s       barometer invalid: deploy at this sim time, s
+                             (0 or negative: no backup timer)
+  collective_hold_rad        collective pitch held (must lie inside
+                             [collective_min_rad, collective_max_rad]), rad
+  collective_min_rad, collective_max_rad   actuator range, rad
+  peer_timeout_ns            no frame for this long: the plant is lost, ns
+  plant_dt_ns, fsw_period_ns, actuator_latency_ns   rates, must match
+  deploy_max_dynamic_pressure_pa, rotor_speed_*, flare_*, spare_params:
+                             adopted and echoed, not used by this version
+The FSW echoes the parameters it adopted in its own handshake.
+
+MODES (ActuatorCommand::fsw_mode): 1 ARMED, 2 DEPLOY (deploy request latched).
+
+EXIT CODES: 0 end of run, 3 plant lost, 130 SIGINT/SIGTERM,
+  2 bad arguments or handshake/parameter mismatch, 1 other errors.";
+
+/// How the FSW waits for the next sensor frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum WaitArg {
+    /// Busy-poll (lowest latency, one core busy).
+    Spin,
+    /// Block on the plant's wake-up event.
+    Block,
+    /// Busy-poll for --spin-us, then block.
+    Hybrid,
+}
+
+/// Reference recovery flight software: deploys the rotor below a barometric
+/// height, then holds a fixed collective.
+#[derive(Debug, Parser)]
+#[command(name = "fsw", version, after_help = PARAMETERS_HELP)]
+struct Args {
+    /// Run id of the plant to join (part of every shared-memory service name).
+    #[arg(long, env = "ROTORSIM_RUN_ID")]
+    run_id: String,
+    /// Wait policy for frames.
+    #[arg(long, value_enum, default_value_t = WaitArg::Hybrid)]
+    wait: WaitArg,
+    /// Busy-poll budget of --wait hybrid, us.
+    #[arg(long, default_value_t = 50)]
+    spin_us: u64,
+    /// How long to wait for the plant's handshake, s.
+    #[arg(long, default_value_t = 10.0)]
+    handshake_timeout_s: f64,
+}
+
+impl Args {
+    fn wait_policy(&self) -> WaitPolicy {
+        match self.wait {
+            WaitArg::Spin => WaitPolicy::Spin,
+            WaitArg::Block => WaitPolicy::Block,
+            WaitArg::Hybrid => WaitPolicy::Hybrid {
+                spin: Duration::from_micros(self.spin_us),
+            },
+        }
+    }
+
+    fn wait_label(&self) -> String {
+        match self.wait {
+            WaitArg::Spin => "spin".to_string(),
+            WaitArg::Block => "block".to_string(),
+            WaitArg::Hybrid => format!("hybrid (spin {} us)", self.spin_us),
+        }
+    }
+
+    fn handshake_timeout(&self) -> Result<Duration, String> {
+        Duration::try_from_secs_f64(self.handshake_timeout_s)
+            .ok()
+            .filter(|d| !d.is_zero())
+            .ok_or_else(|| {
+                format!(
+                    "--handshake-timeout-s {} must be a finite number of seconds > 0",
+                    self.handshake_timeout_s
+                )
+            })
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let handshake_timeout = match args.handshake_timeout() {
+        Ok(t) => t,
+        Err(message) => {
+            eprintln!("fsw: {message}");
+            return ExitCode::from(EXIT_BAD_ARGUMENTS);
+        }
+    };
+    if let Err(e) = validate_run_id(&args.run_id) {
+        eprintln!("fsw: --run-id {:?}: {e}", args.run_id);
+        return ExitCode::from(EXIT_BAD_ARGUMENTS);
+    }
+    let mut options = FswOptions::new(args.run_id.clone());
+    options.handshake_timeout = handshake_timeout;
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        if let Err(e) = signal_hook::flag::register(signal, options.stop.clone()) {
+            eprintln!("fsw: cannot install the handler of signal {signal}: {e}");
+            return ExitCode::from(EXIT_OTHER_ERROR);
+        }
+    }
     eprintln!(
-        "fsw: interface version {} (flight-software loop not implemented yet; use `sim run --fsw none`)",
-        fsw::interface_version()
+        "fsw: pid {}, run {}, interface v{}, shm, wait {}, waiting up to {:.3} s for the plant",
+        std::process::id(),
+        args.run_id,
+        fsw::interface_version(),
+        args.wait_label(),
+        handshake_timeout.as_secs_f64()
     );
-    Ok(())
+    let mut config = ShmConfig::new(&args.run_id, args.wait_policy());
+    config.terminate = Some(options.stop.clone());
+    let result = ShmFswLink::open(&config)
+        .map_err(FswError::from)
+        .and_then(|mut link| run_flight_software_with_report(&mut link, &options));
+    finish(result)
+}
+
+/// Prints the end line and gives the exit code.
+fn finish(result: Result<FswRunReport, FswError>) -> ExitCode {
+    match result {
+        Ok(report) => {
+            let code = report.exit.exit_code();
+            let loss = report
+                .plant_loss
+                .map(|l| format!(" ({l:?})"))
+                .unwrap_or_default();
+            eprintln!(
+                "fsw: {:?}{loss} after {} frames; modes: {}; exit {code}",
+                report.exit,
+                report.frames,
+                report.mode_history()
+            );
+            ExitCode::from(code)
+        }
+        Err(e) => {
+            let code = e.exit_code();
+            eprintln!("fsw: error: {e}; exit {code}");
+            ExitCode::from(code)
+        }
+    }
 }

@@ -112,7 +112,8 @@ impl FswParameters {
         }
         positive_finite("ground_pressure_pa", self.ground_pressure_pa)?;
         positive_finite("deploy_altitude_m", self.deploy_altitude_m)?;
-        if self.deploy_max_dynamic_pressure_pa.is_nan() || self.deploy_max_dynamic_pressure_pa <= 0.0
+        if self.deploy_max_dynamic_pressure_pa.is_nan()
+            || self.deploy_max_dynamic_pressure_pa <= 0.0
         {
             return Err(error(
                 "deploy_max_dynamic_pressure_pa",
@@ -162,7 +163,10 @@ impl FswParameters {
 
     fn validate_not_nan(&self) -> Result<(), ParameterError> {
         let echoed = [
-            ("rotor_speed_setpoint_radps", self.rotor_speed_setpoint_radps),
+            (
+                "rotor_speed_setpoint_radps",
+                self.rotor_speed_setpoint_radps,
+            ),
             ("rotor_speed_min_radps", self.rotor_speed_min_radps),
             ("rotor_speed_max_radps", self.rotor_speed_max_radps),
             ("flare_time_to_impact_s", self.flare_time_to_impact_s),

@@ -231,7 +231,10 @@ mod tests {
     fn deploys_below_the_deploy_altitude_with_a_reason() {
         let mut seq = sequencer(None);
         let t = seq.step(&input(3 * S, Some(499.9))).unwrap();
-        assert_eq!((t.from, t.to, t.sim_time_ns), (Mode::Armed, Mode::Deploy, 3 * S));
+        assert_eq!(
+            (t.from, t.to, t.sim_time_ns),
+            (Mode::Armed, Mode::Deploy, 3 * S)
+        );
         assert!(t.reason.contains("below deploy altitude"), "{}", t.reason);
         assert!(seq.deploy_requested());
     }
