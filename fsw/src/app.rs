@@ -212,12 +212,11 @@ fn run_phases<L: FswLink>(
     let Some(plant) = await_plant_handshake(link, options)? else {
         return Ok(FswExit::Terminated);
     };
-    let (params, answer) = answer_handshake(link, options, &plant)?;
+    let (params, mut computer, answer) = answer_handshake(link, options, &plant)?;
     report.handshake = Some(answer);
     if plant.flags & HANDSHAKE_FLAG_END_OF_RUN != 0 {
         return Ok(FswExit::EndOfRun);
     }
-    let mut computer = FlightComputer::new(&params)?;
     let peer_timeout = Duration::from_nanos(params.peer_timeout_ns);
     frame_loop(link, options, &mut computer, peer_timeout, report)
 }
@@ -242,12 +241,13 @@ fn await_plant_handshake<L: FswLink>(
     }
 }
 
-/// Checks the plant's handshake, adopts its parameters and sends our answer.
+/// Checks the plant's handshake, adopts its parameters, builds the flight
+/// computer and sends our answer.
 fn answer_handshake<L: FswLink>(
     link: &mut L,
     options: &FswOptions,
     plant: &Handshake,
-) -> Result<(FswParameters, Handshake), FswError> {
+) -> Result<(FswParameters, FlightComputer, Handshake), FswError> {
     let mut ours = Handshake::new(
         ROLE_FSW,
         &options.run_id,
@@ -261,10 +261,10 @@ fn answer_handshake<L: FswLink>(
         return Err(mismatch.into());
     }
     let params = FswParameters::from_handshake(plant)?;
-    FlightComputer::new(&params)?;
+    let computer = FlightComputer::new(&params)?;
     params.write_to(&mut ours);
     link.send_handshake(&ours)?;
-    Ok((params, ours))
+    Ok((params, computer, ours))
 }
 
 /// Answers frames until the end of the run, the loss of the plant or a stop.
