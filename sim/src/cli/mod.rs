@@ -2,10 +2,12 @@
 //! its `Args` struct and a `run` function; errors are `anyhow` here only.
 
 pub mod atmos;
+pub mod fsw_process;
 pub mod polar;
 pub mod range_spec;
 pub mod rotor_loads;
 pub mod run;
+pub mod wait_arg;
 
 use clap::{Parser, Subcommand};
 

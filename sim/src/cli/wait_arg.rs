@@ -1,0 +1,64 @@
+//! `--wait` and `--spin-us`: how a side waits for its peer's messages.
+
+use super::UsageError;
+use fsw_interface::WaitPolicy;
+use std::time::Duration;
+
+/// Wait strategy names on the command line.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WaitKind {
+    /// Busy-poll (lowest latency; starves the peer on a 2-core machine).
+    Spin,
+    /// Block on the peer's wake-up event at once.
+    Block,
+    /// Busy-poll for `--spin-us`, then block.
+    Hybrid,
+}
+
+/// The wait options shared by `sim run` and `sim latency`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct WaitArgs {
+    /// How to wait for the peer: spin, block, or hybrid (spin then block).
+    #[arg(long, value_enum, default_value = "hybrid")]
+    pub wait: WaitKind,
+    /// Busy-poll budget of `--wait hybrid`, us (0..=100000).
+    #[arg(long = "spin-us", default_value_t = 50)]
+    pub spin_us: u64,
+}
+
+/// Largest accepted `--spin-us`, us.
+const MAX_SPIN_US: u64 = 100_000;
+
+impl WaitArgs {
+    /// The policy these options describe; `--spin-us` out of range is an error.
+    pub fn policy(&self) -> Result<WaitPolicy, UsageError> {
+        if self.spin_us > MAX_SPIN_US {
+            return Err(UsageError(format!(
+                "--spin-us {}: allowed range 0..={MAX_SPIN_US}",
+                self.spin_us
+            )));
+        }
+        Ok(match self.wait {
+            WaitKind::Spin => WaitPolicy::Spin,
+            WaitKind::Block => WaitPolicy::Block,
+            WaitKind::Hybrid => WaitPolicy::Hybrid {
+                spin: Duration::from_micros(self.spin_us),
+            },
+        })
+    }
+
+    /// The same options as arguments of the `fsw` binary.
+    pub fn fsw_args(&self) -> Vec<String> {
+        let wait = match self.wait {
+            WaitKind::Spin => "spin",
+            WaitKind::Block => "block",
+            WaitKind::Hybrid => "hybrid",
+        };
+        vec![
+            "--wait".to_string(),
+            wait.to_string(),
+            "--spin-us".to_string(),
+            self.spin_us.to_string(),
+        ]
+    }
+}
