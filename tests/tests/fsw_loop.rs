@@ -1,0 +1,217 @@
+//! Flight software in the loop, end to end with real processes: the plant (`sim`)
+//! and the reference FSW (`fsw`) over iceoryx2 shared memory, or in-process.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+use tests::{binary, fresh_dir, read_summary, read_telemetry, run_sim, scenario, workspace_root};
+
+/// A run id unique to this test process and `tag`.
+fn run_id(tag: &str) -> String {
+    format!("t{}-{tag}", std::process::id())
+}
+
+fn sim_args<'a>(scenario: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "run",
+        scenario.to_str().expect("UTF-8 path"),
+        "--quiet",
+        "--out",
+        out.to_str().expect("UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
+fn assert_success(output: &std::process::Output, what: &str) {
+    assert!(
+        output.status.success(),
+        "{what} failed ({:?}): {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// The run's iceoryx2 services that still exist (none after a clean end).
+fn leftover_services(run_id: &str) -> Vec<String> {
+    fsw_interface::shm::existing_services(run_id).expect("list iceoryx2 services")
+}
+
+#[test]
+fn baseline_over_shm_lands_with_a_separate_fsw_process_and_no_lost_frames() {
+    let out = fresh_dir("fsw-baseline-shm");
+    let id = run_id("base");
+    let output = run_sim(&sim_args(&scenario("baseline"), &out, &["--run-id", &id]));
+    assert_success(&output, "sim run baseline");
+    let summary = read_summary(&out);
+    assert_eq!(summary["outcome"], "landed");
+    let fsw = &summary["fsw"];
+    assert_eq!(fsw["mode"], "child");
+    let pid = fsw["pid"].as_u64().expect("fsw pid");
+    assert_ne!(pid, u64::from(std::process::id()));
+    assert_eq!(fsw["exit_status"], 0, "the FSW exits cleanly at end of run");
+    assert!(
+        fsw["command"].as_str().unwrap().contains("fsw"),
+        "{fsw}"
+    );
+    let timing = &summary["timing"];
+    assert_eq!(timing["mode"], "lockstep");
+    assert_eq!(timing["transport"], "shm");
+    assert_eq!(timing["lost_frames"], 0);
+    assert_eq!(timing["late_commands"], 0);
+    let frames = timing["frames"].as_u64().unwrap();
+    let sim_time_s = summary["sim_time_s"].as_f64().unwrap();
+    assert!(
+        (frames as f64 - sim_time_s / 0.01).abs() <= 2.0,
+        "{frames} frames over {sim_time_s} s at 100 Hz"
+    );
+    let rtt = &timing["rtt_us"];
+    assert!(rtt["p50"].as_f64().unwrap() > 0.0 && rtt["max"].as_f64().unwrap() >= rtt["p99"].as_f64().unwrap());
+    // The FSW deployed the rotor below its barometric threshold.
+    let deploy_alt = summary["deploy_altitude_m"].as_f64().expect("deployed");
+    assert!(deploy_alt < 1500.0 && deploy_alt > 1300.0, "{deploy_alt}");
+    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+}
+
+#[test]
+fn lockstep_telemetry_is_byte_identical_over_shm_twice_and_inproc() {
+    let extra = ["--t-end", "15"];
+    let mut texts = Vec::new();
+    for (tag, transport) in [("a", "shm"), ("b", "shm"), ("c", "inproc")] {
+        let out = fresh_dir(&format!("fsw-determinism-{tag}"));
+        let mut args = sim_args(&scenario("baseline"), &out, &extra);
+        args.extend_from_slice(&["--transport", transport]);
+        assert_success(&run_sim(&args), transport);
+        texts.push(std::fs::read(out.join("telemetry.csv")).expect("telemetry"));
+    }
+    assert!(texts[0].len() > 10_000);
+    assert!(texts[0] == texts[1], "two shm runs differ");
+    assert!(texts[0] == texts[2], "shm and inproc runs differ");
+}
+
+#[test]
+fn killed_fsw_is_detected_within_the_timeout_and_outputs_stay_readable() {
+    let out = fresh_dir("fsw-kill");
+    let text = tests::set_scenario_key(&tests::scenario_text("baseline"), "faults", "fsw_kill_at_s", Some("10.0"));
+    let text = tests::set_scenario_key(&text, "fsw", "timeout_s", Some("1.0"));
+    let path = out.join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    let id = run_id("kill");
+    let start = Instant::now();
+    let output = run_sim(&sim_args(&path, &out, &["--run-id", &id]));
+    let wall = start.elapsed();
+    let summary = read_summary(&out);
+    assert_eq!(summary["outcome"], "fsw_lost", "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(!output.status.success(), "an aborted run exits non-zero");
+    assert!(wall < Duration::from_secs(30), "{wall:?}");
+    let t_end = summary["sim_time_s"].as_f64().unwrap();
+    assert!((t_end - 10.0).abs() < 0.05, "stopped at {t_end} s");
+    let (_, rows) = read_telemetry(&out);
+    assert!(rows.len() > 900, "{} rows", rows.len());
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    assert!(events.contains("fsw_lost"), "{events}");
+    let status = summary["fsw"]["exit_status"].as_i64().unwrap();
+    assert_eq!(status, 128 + 9, "the FSW was SIGKILLed");
+    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+}
+
+#[test]
+fn handshake_mismatch_is_a_clear_error() {
+    let out = fresh_dir("fsw-mismatch");
+    let fsw = binary("fsw");
+    let cmd = format!(
+        "{} --run-id {{run_id}} --advertise-interface-version 99",
+        fsw.display()
+    );
+    let output = run_sim(&sim_args(&scenario("baseline"), &out, &["--fsw-cmd", &cmd]));
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("interface_version"), "{stderr}");
+}
+
+#[test]
+fn real_time_mode_produces_timing_figures() {
+    let out = fresh_dir("fsw-realtime");
+    let start = Instant::now();
+    let output = run_sim(&sim_args(&scenario("baseline"), &out, &["--realtime", "1", "--t-end", "2"]));
+    assert_success(&output, "realtime");
+    assert!(start.elapsed() >= Duration::from_millis(1900), "paced at 1x");
+    let timing = &read_summary(&out)["timing"];
+    assert_eq!(timing["mode"], "realtime");
+    let frames = timing["frames"].as_u64().unwrap();
+    assert!((195..=205).contains(&frames), "{frames}");
+    assert!(timing["rtt_us"]["p50"].as_f64().unwrap() > 0.0);
+    assert!(timing["deadline_misses"].as_u64().is_some());
+    let timing_csv = std::fs::read_to_string(out.join("timing.csv")).unwrap();
+    assert!(timing_csv.lines().count() > 150);
+}
+
+#[test]
+fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
+    let out = fresh_dir("fsw-external");
+    let id = run_id("ext");
+    let mut plant = Command::new(binary("sim"))
+        .args(sim_args(&scenario("baseline"), &out, &["--fsw", "external", "--run-id", &id, "--realtime", "1"]))
+        .current_dir(workspace_root())
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut fsw = Command::new(binary("fsw"))
+        .args(["--run-id", &id])
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(fsw.try_wait().unwrap().is_none(), "the FSW runs with the plant");
+    plant.kill().unwrap();
+    plant.wait().unwrap();
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = fsw.try_wait().unwrap() {
+            break status;
+        }
+        assert!(start.elapsed() < Duration::from_secs(15), "the FSW must notice the dead plant");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(status.code(), Some(3), "plant lost exit code");
+    // Telemetry written before the kill is readable to its last complete row.
+    let (_, rows) = read_telemetry(&out);
+    assert!(rows.len() > 50, "{} rows", rows.len());
+    // The next run cleans the dead plant's resources.
+    let next = fresh_dir("fsw-external-next");
+    let output = run_sim(&sim_args(&scenario("baseline"), &next, &["--run-id", &id, "--t-end", "1"]));
+    assert_success(&output, "run after a killed plant");
+    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+}
+
+#[test]
+fn sigterm_ends_both_processes_cleanly() {
+    let out = fresh_dir("fsw-sigterm");
+    let id = run_id("term");
+    let mut plant = Command::new(binary("sim"))
+        .args(sim_args(&scenario("baseline"), &out, &["--run-id", &id, "--realtime", "1"]))
+        .current_dir(workspace_root())
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let pid = plant.id().to_string();
+    let killed = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    assert!(killed.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = plant.try_wait().unwrap() {
+            break status;
+        }
+        assert!(start.elapsed() < Duration::from_secs(10), "sim must end on SIGTERM");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(!status.success());
+    let summary = read_summary(&out);
+    assert_eq!(summary["outcome"], "interrupted");
+    assert_eq!(summary["fsw"]["exit_status"], 0, "the FSW was told the run ended");
+    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+}
