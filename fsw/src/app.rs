@@ -50,6 +50,10 @@ pub struct FswOptions {
     /// Set to true to stop the FSW (SIGINT/SIGTERM handlers, or the thread that
     /// owns an in-process FSW); checked at least every [`WAIT_SLICE`].
     pub stop: Arc<AtomicBool>,
+    /// Interface version to put in our handshake instead of
+    /// [`fsw_interface::INTERFACE_VERSION`] (None: ours). Only for testing the
+    /// peer's compatibility check.
+    pub advertise_interface_version: Option<u32>,
 }
 
 impl FswOptions {
@@ -59,6 +63,7 @@ impl FswOptions {
             run_id: run_id.into(),
             handshake_timeout: DEFAULT_HANDSHAKE_TIMEOUT,
             stop: Arc::new(AtomicBool::new(false)),
+            advertise_interface_version: None,
         }
     }
 
@@ -255,6 +260,9 @@ fn answer_handshake<L: FswLink>(
         plant.fsw_period_ns,
         plant.actuator_latency_ns,
     )?;
+    if let Some(version) = options.advertise_interface_version {
+        ours.interface_version = version;
+    }
     if let Err(mismatch) = ours.check_compatible(plant) {
         // Best effort: the plant then reports the same field; our error is the one returned.
         let _ = link.send_handshake(&ours);

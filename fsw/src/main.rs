@@ -64,6 +64,9 @@ struct Args {
     /// How long to wait for the plant's handshake, s.
     #[arg(long, default_value_t = 10.0)]
     handshake_timeout_s: f64,
+    /// Advertise this interface version in our handshake (tests the plant's check).
+    #[arg(long, hide = true)]
+    advertise_interface_version: Option<u32>,
 }
 
 impl Args {
@@ -99,6 +102,7 @@ impl Args {
 }
 
 fn main() -> ExitCode {
+    fsw_interface::shm::init_logging();
     let args = Args::parse();
     let handshake_timeout = match args.handshake_timeout() {
         Ok(t) => t,
@@ -113,6 +117,7 @@ fn main() -> ExitCode {
     }
     let mut options = FswOptions::new(args.run_id.clone());
     options.handshake_timeout = handshake_timeout;
+    options.advertise_interface_version = args.advertise_interface_version;
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         if let Err(e) = signal_hook::flag::register(signal, options.stop.clone()) {
             eprintln!("fsw: cannot install the handler of signal {signal}: {e}");

@@ -8,6 +8,7 @@ mod cli;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    fsw_interface::shm::init_logging();
     let args = cli::Cli::parse();
     match cli::dispatch(args) {
         Ok(()) => std::process::ExitCode::SUCCESS,

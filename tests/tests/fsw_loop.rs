@@ -32,9 +32,9 @@ fn assert_success(output: &std::process::Output, what: &str) {
     );
 }
 
-/// The run's iceoryx2 services that still exist (none after a clean end).
-fn leftover_services(run_id: &str) -> Vec<String> {
-    fsw_interface::shm::existing_services(run_id).expect("list iceoryx2 services")
+/// Files of the run left in /dev/shm or iceoryx2's folder (none after any end).
+fn leftover_services(run_id: &str) -> Vec<std::path::PathBuf> {
+    fsw_interface::shm::cleanup::files_mentioning(run_id)
 }
 
 #[test]
@@ -50,10 +50,7 @@ fn baseline_over_shm_lands_with_a_separate_fsw_process_and_no_lost_frames() {
     let pid = fsw["pid"].as_u64().expect("fsw pid");
     assert_ne!(pid, u64::from(std::process::id()));
     assert_eq!(fsw["exit_status"], 0, "the FSW exits cleanly at end of run");
-    assert!(
-        fsw["command"].as_str().unwrap().contains("fsw"),
-        "{fsw}"
-    );
+    assert!(fsw["command"].as_str().unwrap().contains("fsw"), "{fsw}");
     let timing = &summary["timing"];
     assert_eq!(timing["mode"], "lockstep");
     assert_eq!(timing["transport"], "shm");
@@ -66,20 +63,28 @@ fn baseline_over_shm_lands_with_a_separate_fsw_process_and_no_lost_frames() {
         "{frames} frames over {sim_time_s} s at 100 Hz"
     );
     let rtt = &timing["rtt_us"];
-    assert!(rtt["p50"].as_f64().unwrap() > 0.0 && rtt["max"].as_f64().unwrap() >= rtt["p99"].as_f64().unwrap());
+    assert!(
+        rtt["p50"].as_f64().unwrap() > 0.0
+            && rtt["max"].as_f64().unwrap() >= rtt["p99"].as_f64().unwrap()
+    );
     // The FSW deployed the rotor below its barometric threshold.
     let deploy_alt = summary["deploy_altitude_m"].as_f64().expect("deployed");
     assert!(deploy_alt < 1500.0 && deploy_alt > 1300.0, "{deploy_alt}");
-    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+    assert!(
+        leftover_services(&id).is_empty(),
+        "{:?}",
+        leftover_services(&id)
+    );
 }
 
 #[test]
 fn lockstep_telemetry_is_byte_identical_over_shm_twice_and_inproc() {
     let extra = ["--t-end", "15"];
     let mut texts = Vec::new();
+    let baseline = scenario("baseline");
     for (tag, transport) in [("a", "shm"), ("b", "shm"), ("c", "inproc")] {
         let out = fresh_dir(&format!("fsw-determinism-{tag}"));
-        let mut args = sim_args(&scenario("baseline"), &out, &extra);
+        let mut args = sim_args(&baseline, &out, &extra);
         args.extend_from_slice(&["--transport", transport]);
         assert_success(&run_sim(&args), transport);
         texts.push(std::fs::read(out.join("telemetry.csv")).expect("telemetry"));
@@ -92,7 +97,7 @@ fn lockstep_telemetry_is_byte_identical_over_shm_twice_and_inproc() {
 #[test]
 fn killed_fsw_is_detected_within_the_timeout_and_outputs_stay_readable() {
     let out = fresh_dir("fsw-kill");
-    let text = tests::set_scenario_key(&tests::scenario_text("baseline"), "faults", "fsw_kill_at_s", Some("10.0"));
+    let text = tests::scenario_text("baseline") + "\n[faults]\nfsw_kill_at_s = 10.0\n";
     let text = tests::set_scenario_key(&text, "fsw", "timeout_s", Some("1.0"));
     let path = out.join("scenario.toml");
     std::fs::write(&path, text).unwrap();
@@ -101,7 +106,12 @@ fn killed_fsw_is_detected_within_the_timeout_and_outputs_stay_readable() {
     let output = run_sim(&sim_args(&path, &out, &["--run-id", &id]));
     let wall = start.elapsed();
     let summary = read_summary(&out);
-    assert_eq!(summary["outcome"], "fsw_lost", "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(
+        summary["outcome"],
+        "fsw_lost",
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     assert!(!output.status.success(), "an aborted run exits non-zero");
     assert!(wall < Duration::from_secs(30), "{wall:?}");
     let t_end = summary["sim_time_s"].as_f64().unwrap();
@@ -112,7 +122,11 @@ fn killed_fsw_is_detected_within_the_timeout_and_outputs_stay_readable() {
     assert!(events.contains("fsw_lost"), "{events}");
     let status = summary["fsw"]["exit_status"].as_i64().unwrap();
     assert_eq!(status, 128 + 9, "the FSW was SIGKILLed");
-    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+    assert!(
+        leftover_services(&id).is_empty(),
+        "{:?}",
+        leftover_services(&id)
+    );
 }
 
 #[test]
@@ -133,9 +147,16 @@ fn handshake_mismatch_is_a_clear_error() {
 fn real_time_mode_produces_timing_figures() {
     let out = fresh_dir("fsw-realtime");
     let start = Instant::now();
-    let output = run_sim(&sim_args(&scenario("baseline"), &out, &["--realtime", "1", "--t-end", "2"]));
+    let output = run_sim(&sim_args(
+        &scenario("baseline"),
+        &out,
+        &["--realtime", "1", "--t-end", "2"],
+    ));
     assert_success(&output, "realtime");
-    assert!(start.elapsed() >= Duration::from_millis(1900), "paced at 1x");
+    assert!(
+        start.elapsed() >= Duration::from_millis(1900),
+        "paced at 1x"
+    );
     let timing = &read_summary(&out)["timing"];
     assert_eq!(timing["mode"], "realtime");
     let frames = timing["frames"].as_u64().unwrap();
@@ -151,7 +172,11 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
     let out = fresh_dir("fsw-external");
     let id = run_id("ext");
     let mut plant = Command::new(binary("sim"))
-        .args(sim_args(&scenario("baseline"), &out, &["--fsw", "external", "--run-id", &id, "--realtime", "1"]))
+        .args(sim_args(
+            &scenario("baseline"),
+            &out,
+            &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
+        ))
         .current_dir(workspace_root())
         .env("IOX2_LOG_LEVEL", "Error")
         .stderr(Stdio::null())
@@ -164,7 +189,10 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_secs(2));
-    assert!(fsw.try_wait().unwrap().is_none(), "the FSW runs with the plant");
+    assert!(
+        fsw.try_wait().unwrap().is_none(),
+        "the FSW runs with the plant"
+    );
     plant.kill().unwrap();
     plant.wait().unwrap();
     let start = Instant::now();
@@ -172,7 +200,10 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
         if let Some(status) = fsw.try_wait().unwrap() {
             break status;
         }
-        assert!(start.elapsed() < Duration::from_secs(15), "the FSW must notice the dead plant");
+        assert!(
+            start.elapsed() < Duration::from_secs(15),
+            "the FSW must notice the dead plant"
+        );
         std::thread::sleep(Duration::from_millis(20));
     };
     assert_eq!(status.code(), Some(3), "plant lost exit code");
@@ -181,9 +212,17 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
     assert!(rows.len() > 50, "{} rows", rows.len());
     // The next run cleans the dead plant's resources.
     let next = fresh_dir("fsw-external-next");
-    let output = run_sim(&sim_args(&scenario("baseline"), &next, &["--run-id", &id, "--t-end", "1"]));
+    let output = run_sim(&sim_args(
+        &scenario("baseline"),
+        &next,
+        &["--run-id", &id, "--t-end", "1"],
+    ));
     assert_success(&output, "run after a killed plant");
-    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+    assert!(
+        leftover_services(&id).is_empty(),
+        "{:?}",
+        leftover_services(&id)
+    );
 }
 
 #[test]
@@ -191,7 +230,11 @@ fn sigterm_ends_both_processes_cleanly() {
     let out = fresh_dir("fsw-sigterm");
     let id = run_id("term");
     let mut plant = Command::new(binary("sim"))
-        .args(sim_args(&scenario("baseline"), &out, &["--run-id", &id, "--realtime", "1"]))
+        .args(sim_args(
+            &scenario("baseline"),
+            &out,
+            &["--run-id", &id, "--realtime", "1"],
+        ))
         .current_dir(workspace_root())
         .env("IOX2_LOG_LEVEL", "Error")
         .stderr(Stdio::null())
@@ -206,12 +249,22 @@ fn sigterm_ends_both_processes_cleanly() {
         if let Some(status) = plant.try_wait().unwrap() {
             break status;
         }
-        assert!(start.elapsed() < Duration::from_secs(10), "sim must end on SIGTERM");
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "sim must end on SIGTERM"
+        );
         std::thread::sleep(Duration::from_millis(20));
     };
     assert!(!status.success());
     let summary = read_summary(&out);
     assert_eq!(summary["outcome"], "interrupted");
-    assert_eq!(summary["fsw"]["exit_status"], 0, "the FSW was told the run ended");
-    assert!(leftover_services(&id).is_empty(), "{:?}", leftover_services(&id));
+    assert_eq!(
+        summary["fsw"]["exit_status"], 0,
+        "the FSW was told the run ended"
+    );
+    assert!(
+        leftover_services(&id).is_empty(),
+        "{:?}",
+        leftover_services(&id)
+    );
 }

@@ -62,3 +62,11 @@ impl ShmConfig {
 
 /// Default time a side waits for the peer's handshake.
 pub const DEFAULT_OPEN_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// Sets iceoryx2's log level from the environment variable `IOX2_LOG_LEVEL`
+/// (`Trace`, `Debug`, `Info`, `Warn`, `Error`, `Fatal`), or to `Error` when it is
+/// unset, so the default "no config file" warning stays quiet. Call it once at
+/// the start of a binary.
+pub fn init_logging() {
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+}

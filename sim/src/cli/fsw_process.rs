@@ -71,11 +71,6 @@ impl FswProcess {
         let _ = self.child.kill();
     }
 
-    /// True while the child runs.
-    pub fn is_running(&mut self) -> bool {
-        matches!(self.child.try_wait(), Ok(None))
-    }
-
     /// Waits up to `grace` for the child to exit on its own, then kills it; returns
     /// its exit status (None if it could not be read).
     pub fn finish(mut self, grace: Duration) -> Option<ExitStatus> {
@@ -133,8 +128,14 @@ pub fn new_run_id() -> String {
         n /= 36;
     }
     digits.reverse();
-    let id: String = format!("r{}-{}", std::process::id(), digits.iter().collect::<String>());
-    id.chars().take(fsw_interface::service::RUN_ID_MAX_LEN).collect()
+    let id: String = format!(
+        "r{}-{}",
+        std::process::id(),
+        digits.iter().collect::<String>()
+    );
+    id.chars()
+        .take(fsw_interface::service::RUN_ID_MAX_LEN)
+        .collect()
 }
 
 #[cfg(test)]

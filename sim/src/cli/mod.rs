@@ -52,8 +52,11 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Exit code for an error: 2 for bad input, 1 otherwise.
+/// Exit code for an error: 2 for bad input, 130 for an interrupted run, 1 otherwise.
 pub fn exit_code_for(err: &anyhow::Error) -> u8 {
+    if err.is::<run::Interrupted>() {
+        return 130;
+    }
     let bad_input = err.chain().any(|cause| {
         cause.is::<UsageError>()
             || cause.is::<sim::scenario::ScenarioError>()

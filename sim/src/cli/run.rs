@@ -7,7 +7,7 @@ use super::wait_arg::WaitArgs;
 use anyhow::Context;
 use sim::plant::fsw_loop::{LoopConfig, LoopHooks, LoopMode, run_closed_loop};
 use sim::plant::run::{Progress, RunInfo, run_open_loop};
-use sim::plant::summary::Summary;
+use sim::plant::summary::{Outcome, Summary};
 use sim::plant::{Plant, build_model};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -130,12 +130,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             }
             None => new_run_id(),
         };
-        let config = LoopConfig::new(&scenario, loop_mode(args)?, &run_id);
-        let closed = ClosedLoop {
-            args,
-            config,
-            stop,
-        };
+        let config =
+            LoopConfig::from_scenario(&scenario, run_id, loop_mode(args)?, mode_name(args));
+        let closed = ClosedLoop { args, config, stop };
         closed.run(plant, info, &out_dir, progress)?
     };
     let summary_path = out_dir.join("summary.json");
@@ -144,8 +141,20 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(err) = &summary.error {
         anyhow::bail!("the run stopped: {err}");
     }
-    Ok(())
+    match summary.outcome {
+        Outcome::FswLost => anyhow::bail!(
+            "the flight software was lost at t = {:.3} s (see events.csv)",
+            summary.sim_time_s
+        ),
+        Outcome::Interrupted => Err(Interrupted.into()),
+        _ => Ok(()),
+    }
 }
+
+/// The run was ended by SIGINT or SIGTERM (exit code 130, as shells report it).
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted by SIGINT or SIGTERM; outputs written up to that point")]
+pub struct Interrupted;
 
 fn report(summary: &Summary, out_dir: &std::path::Path) {
     eprintln!(
@@ -181,6 +190,16 @@ fn check_flag_combination(args: &RunArgs) -> Result<(), UsageError> {
         ));
     }
     Ok(())
+}
+
+/// `summary.fsw.mode`: where the FSW ran.
+fn mode_name(args: &RunArgs) -> &'static str {
+    match (args.transport, args.fsw, &args.fsw_cmd) {
+        (Transport::Inproc, _, _) => "inproc",
+        (_, FswMode::External, _) => "external",
+        (_, _, Some(_)) => "command",
+        _ => "child",
+    }
 }
 
 fn loop_mode(args: &RunArgs) -> Result<LoopMode, UsageError> {
@@ -223,15 +242,11 @@ struct Hooks<'a> {
 }
 
 impl LoopHooks for Hooks<'_> {
-    fn kill_fsw(&mut self) -> bool {
+    fn kill_fsw(&mut self) {
         if let Some(child) = self.child.as_deref_mut() {
             child.kill();
-            true
         } else if let Some(flag) = self.fsw_thread_stop {
             flag.store(true, Ordering::Release);
-            true
-        } else {
-            false
         }
     }
 
@@ -263,7 +278,8 @@ impl ClosedLoop<'_> {
     ) -> anyhow::Result<Summary> {
         let (mut link, fsw_link) = fsw_interface::inproc::link_pair(self.args.wait.policy()?);
         let fsw_stop = Arc::new(AtomicBool::new(false));
-        let options = fsw::FswOptions::new(&self.config.run_id, Arc::clone(&fsw_stop));
+        let mut options = fsw::FswOptions::new(&self.config.run_id);
+        options.stop = Arc::clone(&fsw_stop);
         let thread = std::thread::Builder::new()
             .name("fsw".to_string())
             .spawn(move || {
@@ -276,12 +292,19 @@ impl ClosedLoop<'_> {
             child: None,
             fsw_thread_stop: Some(&fsw_stop),
         };
-        let result = run_closed_loop(plant, &mut link, info, &self.config, &mut hooks, out_dir, progress);
+        let result = run_closed_loop(
+            plant,
+            &mut link,
+            info,
+            &self.config,
+            &mut hooks,
+            out_dir,
+            progress,
+        );
         drop(link);
         fsw_stop.store(true, Ordering::Release);
         let fsw_result = thread.join();
         let mut summary = result?;
-        summary.fsw.mode = "inproc".to_string();
         summary.fsw.exit_status = match fsw_result {
             Ok(Ok(exit)) => Some(i32::from(exit.exit_code())),
             Ok(Err(e)) => {
@@ -310,7 +333,15 @@ impl ClosedLoop<'_> {
             child: child.as_mut(),
             fsw_thread_stop: None,
         };
-        let result = run_closed_loop(plant, &mut link, info, &self.config, &mut hooks, out_dir, progress);
+        let result = run_closed_loop(
+            plant,
+            &mut link,
+            info,
+            &self.config,
+            &mut hooks,
+            out_dir,
+            progress,
+        );
         let (command, pid, status) = match child {
             Some(child) => {
                 let (line, pid) = (child.command_line.clone(), child.pid());
@@ -320,19 +351,10 @@ impl ClosedLoop<'_> {
         };
         drop(link);
         let mut summary = result?;
-        summary.fsw.mode = self.mode_name().to_string();
         summary.fsw.command = command;
         summary.fsw.pid = pid;
         summary.fsw.exit_status = status.map(exit_status_code);
         Ok(summary)
-    }
-
-    fn mode_name(&self) -> &'static str {
-        match (self.args.fsw, &self.args.fsw_cmd) {
-            (FswMode::External, _) => "external",
-            (_, Some(_)) => "command",
-            _ => "child",
-        }
     }
 
     fn start_fsw(&self, run_id: &str) -> anyhow::Result<Option<FswProcess>> {
@@ -344,7 +366,7 @@ impl ClosedLoop<'_> {
                 eprintln!(
                     "waiting for an external FSW (handshake time-out {} s): start it with\n  \
                      fsw --run-id {run_id}",
-                    self.config.handshake_timeout_s()
+                    self.config.fsw.handshake_timeout_s
                 );
                 Ok(None)
             }
