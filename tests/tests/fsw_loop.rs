@@ -268,3 +268,88 @@ fn sigterm_ends_both_processes_cleanly() {
         leftover_services(&id)
     );
 }
+
+/// Waits up to `limit` for `child` to exit.
+fn wait_exit(child: &mut std::process::Child, limit: Duration) -> std::process::ExitStatus {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        assert!(
+            start.elapsed() < limit,
+            "process still running after {limit:?}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn start_fsw(run_id: &str) -> std::process::Child {
+    Command::new(binary("fsw"))
+        .args(["--run-id", run_id])
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn hold_policy_survives_a_killed_fsw_and_a_restarted_one_rejoins() {
+    let out = fresh_dir("fsw-rejoin");
+    let text = tests::set_scenario_key(
+        &tests::scenario_text("baseline"),
+        "fsw",
+        "on_lost",
+        Some("\"hold\""),
+    );
+    let text = tests::set_scenario_key(&text, "fsw", "timeout_s", Some("0.5"));
+    let path = out.join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    let id = run_id("rejoin");
+    let mut plant = Command::new(binary("sim"))
+        .args(sim_args(
+            &path,
+            &out,
+            &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
+        ))
+        .current_dir(workspace_root())
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut first = start_fsw(&id);
+    std::thread::sleep(Duration::from_millis(1500));
+    first.kill().unwrap();
+    first.wait().unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let mut second = start_fsw(&id);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(plant.try_wait().unwrap().is_none(), "the plant holds on");
+    let killed = Command::new("kill")
+        .args(["-TERM", &plant.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    wait_exit(&mut plant, Duration::from_secs(10));
+    let status = wait_exit(&mut second, Duration::from_secs(10));
+    assert_eq!(
+        status.code(),
+        Some(0),
+        "the rejoined FSW was told the run ended"
+    );
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    let lost = events.find("fsw_lost").expect("fsw_lost event");
+    let rejoined = events.find("rejoined").expect("rejoin event");
+    assert!(lost < rejoined, "{events}");
+    // After the rejoin the commands are answered again: the last rows carry a
+    // command echoing a recent frame.
+    let (header, rows) = read_telemetry(&out);
+    let seq = tests::column(&header, "cmd_seq");
+    let last = rows.last().unwrap();
+    let t = last[tests::column(&header, "t_s")];
+    assert!(
+        last[seq] * 0.01 > t - 0.5,
+        "last command answers frame {} at t = {t}",
+        last[seq]
+    );
+}
