@@ -23,6 +23,17 @@ fn sim_args<'a>(scenario: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a
     args
 }
 
+/// Starts `sim ARGS` in the background (stderr discarded).
+fn spawn_sim(args: &[&str]) -> std::process::Child {
+    Command::new(binary("sim"))
+        .args(args)
+        .current_dir(workspace_root())
+        .env("IOX2_LOG_LEVEL", "Error")
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start sim")
+}
+
 fn assert_success(output: &std::process::Output, what: &str) {
     assert!(
         output.status.success(),
@@ -171,23 +182,12 @@ fn real_time_mode_produces_timing_figures() {
 fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
     let out = fresh_dir("fsw-external");
     let id = run_id("ext");
-    let mut plant = Command::new(binary("sim"))
-        .args(sim_args(
-            &scenario("baseline"),
-            &out,
-            &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
-        ))
-        .current_dir(workspace_root())
-        .env("IOX2_LOG_LEVEL", "Error")
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut fsw = Command::new(binary("fsw"))
-        .args(["--run-id", &id])
-        .env("IOX2_LOG_LEVEL", "Error")
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut plant = spawn_sim(&sim_args(
+        &scenario("baseline"),
+        &out,
+        &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
+    ));
+    let mut fsw = start_fsw(&id);
     std::thread::sleep(Duration::from_secs(2));
     assert!(
         fsw.try_wait().unwrap().is_none(),
@@ -195,17 +195,7 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
     );
     plant.kill().unwrap();
     plant.wait().unwrap();
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = fsw.try_wait().unwrap() {
-            break status;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(15),
-            "the FSW must notice the dead plant"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    let status = wait_exit(&mut fsw, Duration::from_secs(15));
     assert_eq!(status.code(), Some(3), "plant lost exit code");
     // Telemetry written before the kill is readable to its last complete row.
     let (_, rows) = read_telemetry(&out);
@@ -229,32 +219,16 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
 fn sigterm_ends_both_processes_cleanly() {
     let out = fresh_dir("fsw-sigterm");
     let id = run_id("term");
-    let mut plant = Command::new(binary("sim"))
-        .args(sim_args(
-            &scenario("baseline"),
-            &out,
-            &["--run-id", &id, "--realtime", "1"],
-        ))
-        .current_dir(workspace_root())
-        .env("IOX2_LOG_LEVEL", "Error")
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut plant = spawn_sim(&sim_args(
+        &scenario("baseline"),
+        &out,
+        &["--run-id", &id, "--realtime", "1"],
+    ));
     std::thread::sleep(Duration::from_millis(1500));
     let pid = plant.id().to_string();
     let killed = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
     assert!(killed.success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = plant.try_wait().unwrap() {
-            break status;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "sim must end on SIGTERM"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    let status = wait_exit(&mut plant, Duration::from_secs(10));
     assert!(!status.success());
     let summary = read_summary(&out);
     assert_eq!(summary["outcome"], "interrupted");
@@ -306,17 +280,11 @@ fn hold_policy_survives_a_killed_fsw_and_a_restarted_one_rejoins() {
     let path = out.join("scenario.toml");
     std::fs::write(&path, text).unwrap();
     let id = run_id("rejoin");
-    let mut plant = Command::new(binary("sim"))
-        .args(sim_args(
-            &path,
-            &out,
-            &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
-        ))
-        .current_dir(workspace_root())
-        .env("IOX2_LOG_LEVEL", "Error")
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut plant = spawn_sim(&sim_args(
+        &path,
+        &out,
+        &["--fsw", "external", "--run-id", &id, "--realtime", "1"],
+    ));
     let mut first = start_fsw(&id);
     std::thread::sleep(Duration::from_millis(1500));
     first.kill().unwrap();
