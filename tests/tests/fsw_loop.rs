@@ -193,6 +193,10 @@ fn external_fsw_joins_and_notices_when_the_plant_is_killed() {
         fsw.try_wait().unwrap().is_none(),
         "the FSW runs with the plant"
     );
+    assert!(
+        !leftover_services(&id).is_empty(),
+        "the finder sees the run's shared-memory files while it runs"
+    );
     plant.kill().unwrap();
     plant.wait().unwrap();
     let status = wait_exit(&mut fsw, Duration::from_secs(15));

@@ -102,3 +102,38 @@ pub struct PlantModel {
     /// State at t = 0.
     pub initial_state: VehicleState,
 }
+
+impl PlantModel {
+    /// Sim time at step `step`, s (see [`time_at_step_s`]).
+    pub fn time_at_step_s(&self, step: u64) -> f64 {
+        time_at_step_s(step, self.dt_s)
+    }
+}
+
+/// Sim time at step `step` of a fixed step `dt_s`, s: `step * dt`. When dt is
+/// 1/n s for a whole n (1 ms, 5 ms, ...) it is computed as `step / n`, the
+/// correctly rounded value (3010 steps of 1 ms give the double nearest 3.01,
+/// not 3.0100000000000002).
+pub fn time_at_step_s(step: u64, dt_s: f64) -> f64 {
+    let per_second = 1.0 / dt_s;
+    let whole = per_second.round();
+    if whole >= 1.0 && (per_second - whole).abs() <= 1e-9 * whole {
+        step as f64 / whole
+    } else {
+        step as f64 * dt_s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::time_at_step_s;
+
+    #[test]
+    fn whole_rate_steps_give_correctly_rounded_times() {
+        assert_eq!(time_at_step_s(3010, 0.001), 3.01);
+        assert_eq!(time_at_step_s(301, 0.01), 3.01);
+        assert_eq!(time_at_step_s(7, 0.005), 0.035);
+        // 0.003 s is not 1/n s: plain product.
+        assert_eq!(time_at_step_s(10, 0.003), 10.0 * 0.003);
+    }
+}

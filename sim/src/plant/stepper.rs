@@ -71,7 +71,7 @@ impl Plant {
 
     /// Current sim time, s.
     pub fn time_s(&self) -> f64 {
-        self.step as f64 * self.model.dt_s
+        self.model.time_at_step_s(self.step)
     }
 
     /// Current state.

@@ -1,10 +1,17 @@
 //! Real-time pacing on the monotonic clock: sleep until shortly before a
 //! step's slot, then spin.
+//!
+//! A sleep on this kind of machine overshoots by up to a few hundred
+//! microseconds now and then; with 1 ms slots that is a deadline miss. Measured
+//! over the 59 s baseline at 1 kHz / 100 Hz: a 200 us spin gave 93 to 158
+//! misses (0.16 to 0.27 %), a 1 ms spin 3 (0.005 %). So the plant busy-waits
+//! through the last [`SPIN_BEFORE_SLOT`] of every wait: at 1 kHz one core is
+//! busy; slower slots (a real-time factor below 1) still sleep most of the time.
 
 use std::time::{Duration, Instant};
 
 /// Spin (instead of sleeping) for the last part of a wait.
-const SPIN_BEFORE_SLOT: Duration = Duration::from_micros(200);
+pub(super) const SPIN_BEFORE_SLOT: Duration = Duration::from_millis(1);
 
 /// Slots of one plant step each, `dt / factor` of wall time long.
 #[derive(Debug, Clone, Copy)]
