@@ -323,9 +323,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
         let mut next_progress = Instant::now() + Duration::from_secs(1);
         loop {
             let k = self.plant.step_count();
-            if let Some(pacer) = &self.pacer {
-                pacer.wait_for_slot(k);
-            }
+            self.wait_for_slot(k)?;
             if k >= self.plant.model().max_steps {
                 let t_s = self.plant.time_s();
                 self.events
@@ -539,6 +537,22 @@ impl<'a, L: PlantLink> Loop<'a, L> {
 
     /// Real time: takes every command waiting, queueing each valid one to act
     /// `latency` after step `k` (the newest due one wins).
+    /// Real time: waits for the slot of step `k`, reading commands as they
+    /// arrive (so their receive stamps, and the round trips, are not rounded up
+    /// to the next step; they still take effect from step `k` on, as if read then).
+    fn wait_for_slot(&mut self, k: u64) -> Result<(), RunError> {
+        let Some(pacer) = self.pacer else {
+            return Ok(());
+        };
+        while let Some(remaining) = pacer.until_slot(k) {
+            if self.connected {
+                self.poll_commands(k)?;
+            }
+            Pacer::pause(remaining);
+        }
+        Ok(())
+    }
+
     fn poll_commands(&mut self, k: u64) -> Result<(), RunError> {
         let last = self.frames.last_published;
         while let Some(command) = self.link.receive_command(Duration::ZERO)? {

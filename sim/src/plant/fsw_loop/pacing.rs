@@ -34,20 +34,19 @@ impl Pacer {
         self.start + Duration::from_secs_f64(k as f64 * self.slot_s)
     }
 
-    /// Waits until the slot of step `k` begins.
-    pub(super) fn wait_for_slot(&self, k: u64) {
-        let target = self.slot_start(k);
-        loop {
-            let now = Instant::now();
-            if now >= target {
-                return;
-            }
-            let remaining = target - now;
-            if remaining > SPIN_BEFORE_SLOT {
-                std::thread::sleep(remaining - SPIN_BEFORE_SLOT);
-            } else {
-                std::hint::spin_loop();
-            }
+    /// Time left before the slot of step `k` begins (None: it has begun).
+    pub(super) fn until_slot(&self, k: u64) -> Option<Duration> {
+        let remaining = self.slot_start(k).saturating_duration_since(Instant::now());
+        (!remaining.is_zero()).then_some(remaining)
+    }
+
+    /// One pause of a wait with `remaining` left: a sleep down to the last
+    /// [`SPIN_BEFORE_SLOT`], then spin-loop hints.
+    pub(super) fn pause(remaining: Duration) {
+        if remaining > SPIN_BEFORE_SLOT {
+            std::thread::sleep(remaining - SPIN_BEFORE_SLOT);
+        } else {
+            std::hint::spin_loop();
         }
     }
 
