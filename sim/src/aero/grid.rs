@@ -13,25 +13,39 @@
 //! (truncation error < 3e-16: within a few ulp of `f64::ln`). The knots' ln
 //! come from the same formula, so a table Re maps exactly onto its polar.
 
-/// Largest bucket index built for one axis (memory bound: 16 bytes each).
+/// Largest bucket count built for the alpha axis (memory bound: 16 bytes each).
 const MAX_BUCKETS: usize = 1 << 16;
 
-/// One bucket: the segment holding its start and the node after it.
+/// 1.5 * 2^52: adding it to a float `u` in [0, 2^31) rounds `u` to the
+/// nearest integer, which then sits in the low 32 bits of the sum's bits
+/// (one add and one move, no saturating float-to-int conversion).
+const ROUND_TO_INT_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// One bucket: the segment holding its smallest coordinate and the interior
+/// knot inside it, if any.
 #[derive(Clone, Copy, Debug)]
 struct Bucket {
-    /// Start coordinate of segment `first + 1` (infinite for the last segment).
+    /// The interior knot whose bucket this is (infinite if none): queries at
+    /// or past it lie in segment `first + 1`.
     split: f64,
-    /// Segment holding the bucket's start.
+    /// Segment of the bucket's queries below `split`.
     first: u32,
 }
 
 /// Knots of the alpha axis with their O(1) uniform bucket index.
+///
+/// Buckets are centred on `origin + k w` (`k` = 0, 1, ...) and found by
+/// rounding `(x - origin) / w` to the nearest integer. The index is built
+/// by applying that same rounding to the knots, so it is exact for every
+/// query whatever the rounding: the bucket number is monotonic in `x`, so
+/// every knot of a lower bucket lies at or below `x` and every knot of a
+/// higher one above it; only a knot in `x`'s own bucket needs the compare.
 #[derive(Clone, Debug)]
 struct Axis {
     origin: f64,
     inv_bucket_width: f64,
     buckets: Vec<Bucket>,
-    /// Per segment: start coordinate and 1 / width (0 for a one-knot axis).
+    /// Per segment: start coordinate and 1 / width.
     segments: Vec<[f64; 2]>,
 }
 
@@ -44,43 +58,75 @@ impl Axis {
             .windows(2)
             .map(|w| w[1] - w[0])
             .fold(f64::INFINITY, f64::min);
-        let count = (span / min_spacing).ceil();
-        if !(count.is_finite() && count >= 1.0 && count <= MAX_BUCKETS as f64) {
+        let intervals = (span / min_spacing).round();
+        if !(intervals.is_finite() && intervals >= 1.0) {
             return None;
         }
-        let count = count as usize;
-        let width = span / count as f64;
-        let mut buckets = Vec::with_capacity(count);
-        let mut seg = 0usize;
-        for k in 0..count {
-            let start = knots[0] + k as f64 * width;
-            let split;
-            (seg, split) = segment_from(knots, seg, start);
-            buckets.push(Bucket {
-                split,
-                first: u32::try_from(seg).ok()?,
-            });
+        // Rounding may put two close knots in one bucket: then halve the width.
+        let mut intervals = intervals as usize;
+        while intervals < MAX_BUCKETS {
+            if let Some(axis) = Self::with_intervals(knots, intervals) {
+                return Some(axis);
+            }
+            intervals *= 2;
         }
-        Some(Self {
-            origin: knots[0],
-            inv_bucket_width: 1.0 / width,
-            buckets,
+        None
+    }
+
+    /// The index with buckets `span / intervals` wide, or `None` if two
+    /// interior knots fall in one bucket.
+    fn with_intervals(knots: &[f64], intervals: usize) -> Option<Self> {
+        let origin = knots[0];
+        let span = knots[knots.len() - 1] - origin;
+        let mut axis = Self {
+            origin,
+            inv_bucket_width: intervals as f64 / span,
+            buckets: vec![
+                Bucket {
+                    split: f64::INFINITY,
+                    first: 0,
+                };
+                intervals + 1
+            ],
             segments: knots
                 .windows(2)
                 .map(|w| [w[0], 1.0 / (w[1] - w[0])])
                 .collect(),
-        })
+        };
+        // Interior knot k (1 ..= n - 2) starts segment k.
+        let interior = &knots[1..knots.len() - 1];
+        let homes: Vec<usize> = interior.iter().map(|&x| axis.bucket_index(x)).collect();
+        if homes.windows(2).any(|w| w[1] <= w[0]) {
+            return None;
+        }
+        let mut below = 0usize; // interior knots in lower buckets
+        for (b, bucket) in axis.buckets.iter_mut().enumerate() {
+            while below < homes.len() && homes[below] < b {
+                below += 1;
+            }
+            bucket.first = u32::try_from(below).ok()?;
+            if homes.get(below) == Some(&b) {
+                bucket.split = interior[below];
+            }
+        }
+        Some(axis)
+    }
+
+    /// Bucket of `x`: `(x - origin) / w` rounded to nearest, clamped to the
+    /// buckets (NaN and coordinates below the origin give an in-range bucket
+    /// too; their result is then meaningless but no index goes out of range).
+    #[inline(always)]
+    fn bucket_index(&self, x: f64) -> usize {
+        let u = (x - self.origin) * self.inv_bucket_width;
+        let rounded = (u + ROUND_TO_INT_MAGIC).to_bits() as u32 as usize;
+        rounded.min(self.buckets.len() - 1)
     }
 
     /// Segment index and weight in it (0 at its start, 1 at its end) of `x`
     /// inside the knot range.
     #[inline(always)]
     fn locate(&self, x: f64) -> (usize, f64) {
-        // `as i64` saturates (NaN -> 0) and is cheaper than `as usize`; the
-        // clamp keeps the index in range for any input.
-        let last = self.buckets.len() - 1; // clamping to len - 1 removes the bounds check
-        let b = (((x - self.origin) * self.inv_bucket_width) as i64).clamp(0, last as i64) as usize;
-        let bucket = self.buckets[b];
+        let bucket = self.buckets[self.bucket_index(x)];
         let i = bucket.first as usize + usize::from(x >= bucket.split);
         let [start, inv_width] = self.segments[i];
         (i, (x - start) * inv_width)
@@ -271,29 +317,35 @@ impl SharedGrid {
     #[inline(always)]
     pub(super) fn eval(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64) {
         let (i, ta) = self.alpha.locate(alpha_rad);
+        // Two compares that compile to maxsd/minsd; NaN takes the lowest polar.
         let re = if reynolds > self.reynolds_lo {
             reynolds
         } else {
             self.reynolds_lo
         };
-        let re = re.min(self.reynolds_hi);
+        let re = if re < self.reynolds_hi {
+            re
+        } else {
+            self.reynolds_hi
+        };
         let (j, tr) = self.re.locate(re);
         let base = j * self.re_stride + i;
         let stride = self.re_stride;
         // One bounds check for the four corners.
         let quad = &self.values[base..base + stride + 2];
-        let [cl00, cd00] = quad[0];
-        let [cl01, cd01] = quad[1];
-        let [cl10, cd10] = quad[stride];
-        let [cl11, cd11] = quad[stride + 1];
-        let (sa, sr) = (1.0 - ta, 1.0 - tr);
-        // Written so that every node comes out exactly (weights 0 and 1).
-        let cl_lo = cl00 * sa + cl01 * ta;
-        let cl_hi = cl10 * sa + cl11 * ta;
-        let cd_lo = cd00 * sa + cd01 * ta;
-        let cd_hi = cd10 * sa + cd11 * ta;
-        (cl_lo * sr + cl_hi * tr, cd_lo * sr + cd_hi * tr)
+        let lo = lerp_pair(quad[0], quad[1], ta);
+        let hi = lerp_pair(quad[stride], quad[stride + 1], ta);
+        let [cl, cd] = lerp_pair(lo, hi, tr);
+        (cl, cd)
     }
+}
+
+/// `a (1 - t) + b t` per component: exactly `a` at `t = 0` and `b` at
+/// `t = 1` (one multiply and one fused multiply-add per component).
+#[inline(always)]
+fn lerp_pair(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
+    let s = 1.0 - t;
+    [b[0].mul_add(t, a[0] * s), b[1].mul_add(t, a[1] * s)]
 }
 
 #[cfg(test)]
