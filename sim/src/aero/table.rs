@@ -462,14 +462,28 @@ impl PolarTable {
     /// (cl, cd) at `alpha_rad` (wrapped) and `reynolds`, as a tuple.
     #[inline(always)]
     fn lookup(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64) {
-        let a = if alpha_rad > -PI && alpha_rad <= PI {
-            alpha_rad
-        } else {
-            wrap_angle_rad(alpha_rad)
-        };
-        if let Some(grid) = &self.grid {
-            return grid.eval(a, reynolds);
+        match &self.grid {
+            Some(grid) if alpha_rad > -PI && alpha_rad <= PI => grid.eval(alpha_rad, reynolds),
+            _ => self.lookup_cold(alpha_rad, reynolds),
         }
+    }
+
+    /// [`Self::lookup`] off the fast path (an angle to wrap, or polars on
+    /// different alpha grids): out of line, so that the fast path needs no
+    /// stack frame.
+    #[cold]
+    #[inline(never)]
+    fn lookup_cold(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64) {
+        let a = wrap_angle_rad(alpha_rad);
+        match &self.grid {
+            Some(grid) => grid.eval(a, reynolds),
+            None => self.lookup_polars(a, reynolds),
+        }
+    }
+
+    /// (cl, cd) at `a` in (-pi, pi] from the per-polar segments (the general
+    /// path, for polars on different alpha grids).
+    fn lookup_polars(&self, a: f64, reynolds: f64) -> (f64, f64) {
         let n = self.polars.len();
         // NaN or non-positive Re falls to the lowest polar too (never NaN out).
         if n == 1 || reynolds.is_nan() || reynolds <= self.polars[0].re.unwrap_or(f64::INFINITY) {
@@ -521,12 +535,11 @@ impl SectionModel for PolarTable {
             }
         } else if let Some(grid) = &self.grid {
             for ((o, &a), &re) in out.iter_mut().zip(alpha_rad).zip(reynolds) {
-                let a = if a > -PI && a <= PI {
-                    a
+                let (cl, cd) = if a > -PI && a <= PI {
+                    grid.eval(a, re)
                 } else {
-                    wrap_angle_rad(a)
+                    self.lookup_cold(a, re)
                 };
-                let (cl, cd) = grid.eval(a, re);
                 *o = SectionCoefficients { cl, cd };
             }
         } else {
