@@ -275,8 +275,10 @@ pub(super) struct SharedGrid {
     reynolds_hi: f64,
     /// `(cl, cd)` of node `i` of polar `j` at `j * nodes + i`.
     values: Vec<[f64; 2]>,
-    /// Offset between adjacent polars (0 for a single polar).
-    re_stride: usize,
+    /// Offset between adjacent polars (0 for a single polar). u32, as the
+    /// index arithmetic: with fewer than 2^32 values the corner indexes
+    /// cannot overflow, which leaves one bounds check for the four corners.
+    re_stride: u32,
 }
 
 impl SharedGrid {
@@ -294,10 +296,11 @@ impl SharedGrid {
             return None;
         }
         let re_knots: Vec<f64> = polars.iter().map(|(re, _)| *re).collect();
-        let values = polars
+        let values: Vec<[f64; 2]> = polars
             .iter()
             .flat_map(|(_, nodes)| nodes.iter().map(|n| [n.1, n.2]))
             .collect();
+        u32::try_from(values.len()).ok()?;
         Some(Self {
             alpha: Axis::new(&alpha_knots)?,
             re: ReAxis::new(&re_knots)?,
@@ -305,7 +308,7 @@ impl SharedGrid {
             reynolds_hi: polars[polars.len() - 1].0,
             values,
             re_stride: if polars.len() > 1 {
-                alpha_knots.len()
+                u32::try_from(alpha_knots.len()).ok()?
             } else {
                 0
             },
@@ -329,9 +332,12 @@ impl SharedGrid {
             self.reynolds_hi
         };
         let (j, tr) = self.re.locate(re);
-        let base = j * self.re_stride + i;
-        let stride = self.re_stride;
-        // One bounds check for the four corners.
+        // j, i < 2^32 (bucket indexes are u32) and j * stride + i < values.len() < 2^32.
+        let base = (j as u32)
+            .wrapping_mul(self.re_stride)
+            .wrapping_add(i as u32) as usize;
+        let stride = self.re_stride as usize;
+        // One bounds check for the four corners (no sum here can overflow).
         let quad = &self.values[base..base + stride + 2];
         let lo = lerp_pair(quad[0], quad[1], ta);
         let hi = lerp_pair(quad[stride], quad[stride + 1], ta);
