@@ -320,6 +320,9 @@ impl SharedGrid {
     #[inline(always)]
     pub(super) fn eval(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64) {
         let (i, ta) = self.alpha.locate(alpha_rad);
+        if self.re_stride == 0 {
+            return self.eval_single_polar(i, ta);
+        }
         // Two compares that compile to maxsd/minsd; NaN takes the lowest polar.
         let re = if reynolds > self.reynolds_lo {
             reynolds
@@ -342,6 +345,17 @@ impl SharedGrid {
         let lo = lerp_pair(quad[0], quad[1], ta);
         let hi = lerp_pair(quad[stride], quad[stride + 1], ta);
         let [cl, cd] = lerp_pair(lo, hi, tr);
+        (cl, cd)
+    }
+}
+
+impl SharedGrid {
+    /// `(cl, cd)` of a one-polar grid (no Re dependence) in segment `i` at
+    /// weight `ta`.
+    #[inline(always)]
+    fn eval_single_polar(&self, i: usize, ta: f64) -> (f64, f64) {
+        let pair = &self.values[i..i + 2];
+        let [cl, cd] = lerp_pair(pair[0], pair[1], ta);
         (cl, cd)
     }
 }

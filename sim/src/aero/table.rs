@@ -527,13 +527,7 @@ impl SectionModel for PolarTable {
         reynolds: &[f64],
         out: &mut [SectionCoefficients],
     ) {
-        // One polar: no Reynolds dependence, so no Re work at all.
-        if let [polar] = self.polars.as_slice() {
-            for (o, &a) in out.iter_mut().zip(alpha_rad) {
-                let (cl, cd) = polar.eval(wrap_angle_rad(a));
-                *o = SectionCoefficients { cl, cd };
-            }
-        } else if let Some(grid) = &self.grid {
+        if let Some(grid) = &self.grid {
             for ((o, &a), &re) in out.iter_mut().zip(alpha_rad).zip(reynolds) {
                 let (cl, cd) = if a > -PI && a <= PI {
                     grid.eval(a, re)
