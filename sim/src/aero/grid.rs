@@ -112,21 +112,33 @@ impl Axis {
         Some(axis)
     }
 
-    /// Bucket of `x`: `(x - origin) / w` rounded to nearest, clamped to the
-    /// buckets (NaN and coordinates below the origin give an in-range bucket
-    /// too; their result is then meaningless but no index goes out of range).
+    /// Bucket number of `x`: `(x - origin) / w` rounded to nearest (in
+    /// range for `x` inside the knots; any number for other inputs).
     #[inline(always)]
     fn bucket_index(&self, x: f64) -> usize {
         let u = (x - self.origin) * self.inv_bucket_width;
-        let rounded = (u + ROUND_TO_INT_MAGIC).to_bits() as u32 as usize;
-        rounded.min(self.buckets.len() - 1)
+        (u + ROUND_TO_INT_MAGIC).to_bits() as u32 as usize
+    }
+
+    /// Bucket `index`, or the last bucket for an index past the end (NaN or
+    /// a coordinate outside the knots: the result is then meaningless, but
+    /// no index fails).
+    #[inline(always)]
+    fn bucket(&self, index: usize) -> Bucket {
+        match self.buckets.get(index) {
+            Some(bucket) => *bucket,
+            None => self.buckets.last().copied().unwrap_or(Bucket {
+                split: f64::INFINITY,
+                first: 0,
+            }),
+        }
     }
 
     /// Segment index and weight in it (0 at its start, 1 at its end) of `x`
     /// inside the knot range.
     #[inline(always)]
     fn locate(&self, x: f64) -> (usize, f64) {
-        let bucket = self.buckets[self.bucket_index(x)];
+        let bucket = self.bucket(self.bucket_index(x));
         let i = bucket.first as usize + usize::from(x >= bucket.split);
         let [start, inv_width] = self.segments[i];
         (i, (x - start) * inv_width)
@@ -192,6 +204,14 @@ impl ReBucket {
     }
 }
 
+/// Stand-in for a bucket of an empty axis (never built: an axis has a knot).
+const OUT_OF_RANGE_BUCKET: ReBucket = ReBucket {
+    split: f64::INFINITY,
+    inv_centre: 0.0,
+    ln_centre: 0.0,
+    first: 0,
+};
+
 /// The Re axis: buckets keyed by the bits of Re (no log needed to locate),
 /// and ln Re per segment for the weight.
 #[derive(Clone, Debug)]
@@ -245,10 +265,15 @@ impl ReAxis {
         Some(axis)
     }
 
+    /// The bucket of `reynolds` (inside the knot range, which the caller's
+    /// clamp guarantees; outside it the last bucket, so no index can fail).
     #[inline(always)]
     fn bucket(&self, reynolds: f64) -> &ReBucket {
-        let last = self.buckets.len() - 1; // clamping to len - 1 removes the bounds check
-        &self.buckets[re_key(reynolds).wrapping_sub(self.key_lo).min(last)]
+        let index = re_key(reynolds).wrapping_sub(self.key_lo);
+        match self.buckets.get(index) {
+            Some(bucket) => bucket,
+            None => self.buckets.last().unwrap_or(&OUT_OF_RANGE_BUCKET),
+        }
     }
 
     /// ln `reynolds` (inside the knot range), within a few ulp of `f64::ln`.
