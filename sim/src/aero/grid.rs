@@ -395,7 +395,133 @@ fn lerp_pair(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
 
 #[cfg(test)]
 mod tests {
-    use super::ReAxis;
+    use super::{Axis, ReAxis};
+    use std::f64::consts::PI;
+
+    /// The built-in database's alpha grid (deg): 0.5 up to 25 and from 160,
+    /// 1 to 50 and from 150, 2 in between; ends set to exactly -pi and pi.
+    fn database_alpha_knots() -> Vec<f64> {
+        let mut half_deg = vec![0.0];
+        let mut a: f64 = 0.0;
+        while a < 180.0 {
+            a += if a < 25.0 || a >= 160.0 {
+                0.5
+            } else if a < 50.0 || a >= 150.0 {
+                1.0
+            } else {
+                2.0
+            };
+            half_deg.push(a);
+        }
+        let mut knots: Vec<f64> = half_deg.iter().rev().map(|a| -a).collect();
+        knots.extend(&half_deg[1..]);
+        let mut knots: Vec<f64> = knots.iter().map(|a| a.to_radians()).collect();
+        let n = knots.len();
+        (knots[0], knots[n - 1]) = (-PI, PI);
+        knots
+    }
+
+    /// Strictly increasing, very unevenly spaced knots from -pi to pi.
+    fn uneven_knots() -> Vec<f64> {
+        let mut x: f64 = 0.3;
+        let mut steps = Vec::new();
+        for _ in 0..200 {
+            x = (x * 9301.0 + 49297.0) % 233280.0;
+            steps.push(1e-3 + (x / 233280.0).powi(4));
+        }
+        let total: f64 = steps.iter().sum();
+        let mut knots = vec![-PI];
+        for s in &steps[..steps.len() - 1] {
+            knots.push(knots[knots.len() - 1] + 2.0 * PI * s / total);
+        }
+        knots.push(PI);
+        knots
+    }
+
+    /// Knots placed where the bucket rounding is ambiguous: half-way between
+    /// bucket centres, and one ulp either side of that.
+    fn rounding_tie_knots() -> Vec<f64> {
+        let w = 2.0 * PI / 64.0;
+        let mut knots = vec![-PI];
+        for k in (0..63).step_by(3) {
+            let tie = |m: f64| -PI + (k as f64 + m) * w;
+            knots.extend([tie(0.5), above(tie(1.5)), below(tie(2.5))]);
+        }
+        knots.retain(|&k| k < PI);
+        knots.push(PI);
+        knots.dedup();
+        knots
+    }
+
+    fn above(x: f64) -> f64 {
+        if x >= 0.0 {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            f64::from_bits(x.to_bits() - 1)
+        }
+    }
+
+    fn below(x: f64) -> f64 {
+        -above(-x)
+    }
+
+    /// Segment of `x` by linear search: the last knot at or below it.
+    fn brute_force_segment(knots: &[f64], x: f64) -> usize {
+        knots[1..knots.len() - 1]
+            .iter()
+            .filter(|&&k| k <= x)
+            .count()
+    }
+
+    #[test]
+    fn alpha_buckets_find_the_segment_exactly_at_knots_beside_them_and_between() {
+        for knots in [database_alpha_knots(), uneven_knots(), rounding_tie_knots()] {
+            assert!(knots.windows(2).all(|w| w[0] < w[1]));
+            let axis = Axis::new(&knots).expect("index");
+            let last_segment = knots.len() - 2;
+            for (k, &knot) in knots.iter().enumerate() {
+                let mut probes = vec![knot];
+                if k > 0 {
+                    probes.push(below(knot));
+                    probes.push(0.5 * (knots[k - 1] + knot));
+                }
+                if k < knots.len() - 1 {
+                    probes.push(above(knot));
+                }
+                for x in probes {
+                    let (i, t) = axis.locate(x);
+                    assert_eq!(i, brute_force_segment(&knots, x), "x {x} near knot {k}");
+                    assert!((-1e-12..=1.0 + 1e-12).contains(&t), "weight {t} at {x}");
+                }
+                // A knot is the start of its segment with weight exactly 0.
+                if k < knots.len() - 1 {
+                    assert_eq!(axis.locate(knot), (k.min(last_segment), 0.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn alpha_lookups_outside_the_knots_or_nan_stay_in_range() {
+        let axis = Axis::new(&database_alpha_knots()).expect("index");
+        for x in [
+            f64::NAN,
+            -10.0,
+            10.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -1e300,
+        ] {
+            let (i, _) = axis.locate(x);
+            assert!(i < axis.segments.len(), "{x}");
+        }
+    }
+
+    #[test]
+    fn alpha_knots_too_uneven_for_the_bucket_limit_are_refused() {
+        assert!(Axis::new(&[-PI, -PI + 1e-9, PI]).is_none());
+        assert!(Axis::new(&[-PI, 0.0, PI]).is_some());
+    }
 
     #[test]
     fn bucket_logarithm_agrees_with_std_ln_to_a_few_ulp() {
