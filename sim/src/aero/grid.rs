@@ -161,6 +161,10 @@ fn segment_from(knots: &[f64], mut seg: usize, start: f64) -> (usize, f64) {
     (seg, split)
 }
 
+/// Largest |cl| or |cd| the grid takes (beyond, the general path serves):
+/// far above any coefficient, low enough that differences cannot overflow.
+const MAX_GRID_VALUE: f64 = 1e300;
+
 /// One polar for [`SharedGrid::new`]: its Re and its `(alpha_rad, cl, cd)` nodes.
 pub(super) type GridPolar<'a> = (f64, &'a [(f64, f64, f64)]);
 
@@ -218,8 +222,8 @@ const OUT_OF_RANGE_BUCKET: ReBucket = ReBucket {
 struct ReAxis {
     key_lo: usize,
     buckets: Vec<ReBucket>,
-    /// Per segment: ln Re at its start and 1 / its width in ln Re (0 for a
-    /// single polar).
+    /// Per segment: ln Re at its start and 1 / its width in ln Re; one
+    /// segment per knot, the last one (from the highest knot up) with 0.
     ln_segments: Vec<[f64; 2]>,
 }
 
@@ -233,13 +237,17 @@ impl ReAxis {
         }
         let (key_lo, key_hi) = (*keys.first()?, *keys.last()?);
         let shift = 52 - RE_BUCKET_MANTISSA_BITS;
+        // The highest knot starts a segment of its own, [Re_hi, inf) with
+        // weight 0, so that every knot is a segment start (weight exactly 0).
+        let mut starts = knots.to_vec();
+        starts.push(f64::INFINITY);
         let mut seg = 0usize;
         let mut buckets = Vec::with_capacity(key_hi - key_lo + 1);
         for key in key_lo..=key_hi {
             let start = f64::from_bits((key as u64) << shift);
             let end = f64::from_bits(((key as u64) + 1) << shift);
             let split;
-            (seg, split) = segment_from(knots, seg, start);
+            (seg, split) = segment_from(&starts, seg, start);
             let centre = 0.5 * (start + end);
             buckets.push(ReBucket {
                 split,
@@ -254,14 +262,11 @@ impl ReAxis {
             ln_segments: Vec::new(),
         };
         let ln_knots: Vec<f64> = knots.iter().map(|&re| axis.ln(re)).collect();
-        axis.ln_segments = if let [only] = ln_knots.as_slice() {
-            vec![[*only, 0.0]]
-        } else {
-            ln_knots
-                .windows(2)
-                .map(|w| [w[0], 1.0 / (w[1] - w[0])])
-                .collect()
-        };
+        axis.ln_segments = ln_knots
+            .windows(2)
+            .map(|w| [w[0], 1.0 / (w[1] - w[0])])
+            .chain([[ln_knots[ln_knots.len() - 1], 0.0]])
+            .collect();
         Some(axis)
     }
 
@@ -298,7 +303,9 @@ pub(super) struct SharedGrid {
     re: ReAxis,
     reynolds_lo: f64,
     reynolds_hi: f64,
-    /// `(cl, cd)` of node `i` of polar `j` at `j * nodes + i`.
+    /// `(cl, cd)` of node `i` of polar `j` at `j * nodes + i`; with two or
+    /// more polars, a copy of the last one follows (the upper row of the
+    /// highest Re segment, which has weight 0).
     values: Vec<[f64; 2]>,
     /// Offset between adjacent polars (0 for a single polar). u32, as the
     /// index arithmetic: with fewer than 2^32 values the corner indexes
@@ -321,10 +328,14 @@ impl SharedGrid {
             return None;
         }
         let re_knots: Vec<f64> = polars.iter().map(|(re, _)| *re).collect();
-        let values: Vec<[f64; 2]> = polars
-            .iter()
+        let padded = polars.iter().chain(polars.last().filter(|_| polars.len() > 1));
+        let values: Vec<[f64; 2]> = padded
             .flat_map(|(_, nodes)| nodes.iter().map(|n| [n.1, n.2]))
             .collect();
+        // Differences of values must not overflow (a + t (b - a) with t = 0).
+        if values.iter().flatten().any(|v| v.abs() > MAX_GRID_VALUE) {
+            return None;
+        }
         u32::try_from(values.len()).ok()?;
         Some(Self {
             alpha: Axis::new(&alpha_knots)?,
@@ -369,7 +380,10 @@ impl SharedGrid {
         let quad = &self.values[base..base + stride + 2];
         let lo = lerp_pair(quad[0], quad[1], ta);
         let hi = lerp_pair(quad[stride], quad[stride + 1], ta);
-        let [cl, cd] = lerp_pair(lo, hi, tr);
+        // `lo + tr (hi - lo)`: one multiply-add after `tr` (the last weight
+        // ready), exactly `lo` at tr = 0, which is every Re knot's weight.
+        let cl = tr.mul_add(hi[0] - lo[0], lo[0]);
+        let cd = tr.mul_add(hi[1] - lo[1], lo[1]);
         (cl, cd)
     }
 }
