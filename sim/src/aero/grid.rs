@@ -21,12 +21,12 @@ const MAX_BUCKETS: usize = 1 << 16;
 /// (one add and one move, no saturating float-to-int conversion).
 const ROUND_TO_INT_MAGIC: f64 = 6_755_399_441_055_744.0;
 
-/// One bucket: the segment holding its smallest coordinate and the interior
-/// knot inside it, if any.
+/// One bucket: the segment holding its smallest coordinate and the knot
+/// (other than the first) inside it, if any.
 #[derive(Clone, Copy, Debug)]
 struct Bucket {
-    /// The interior knot whose bucket this is (infinite if none): queries at
-    /// or past it lie in segment `first + 1`.
+    /// The knot whose bucket this is (infinite if none): queries at or past
+    /// it lie in segment `first + 1`.
     split: f64,
     /// Segment of the bucket's queries below `split`.
     first: u32,
@@ -45,7 +45,8 @@ struct Axis {
     origin: f64,
     inv_bucket_width: f64,
     buckets: Vec<Bucket>,
-    /// Per segment: start coordinate and 1 / width.
+    /// Per segment: start coordinate and 1 / width; one segment per knot,
+    /// the last one (from the last knot on) with 0.
     segments: Vec<[f64; 2]>,
 }
 
@@ -91,15 +92,17 @@ impl Axis {
             segments: knots
                 .windows(2)
                 .map(|w| [w[0], 1.0 / (w[1] - w[0])])
+                .chain([[knots[knots.len() - 1], 0.0]])
                 .collect(),
         };
-        // Interior knot k (1 ..= n - 2) starts segment k.
-        let interior = &knots[1..knots.len() - 1];
+        // Knot k >= 1 starts segment k (the last knot a weight-0 segment of
+        // its own, so that every knot has weight exactly 0).
+        let interior = &knots[1..];
         let homes: Vec<usize> = interior.iter().map(|&x| axis.bucket_index(x)).collect();
         if homes.windows(2).any(|w| w[1] <= w[0]) {
             return None;
         }
-        let mut below = 0usize; // interior knots in lower buckets
+        let mut below = 0usize; // knots after the first in lower buckets
         for (b, bucket) in axis.buckets.iter_mut().enumerate() {
             while below < homes.len() && homes[below] < b {
                 below += 1;
@@ -303,9 +306,10 @@ pub(super) struct SharedGrid {
     re: ReAxis,
     reynolds_lo: f64,
     reynolds_hi: f64,
-    /// `(cl, cd)` of node `i` of polar `j` at `j * nodes + i`; with two or
-    /// more polars, a copy of the last one follows (the upper row of the
-    /// highest Re segment, which has weight 0).
+    /// `(cl, cd)` of node `i` of polar `j` at `j * (nodes + 1) + i`: each
+    /// polar ends with a copy of its last node (the far end of the last
+    /// alpha segment, which has weight 0) and, with two or more polars, a
+    /// copy of the last polar follows (the same for the last Re segment).
     values: Vec<[f64; 2]>,
     /// Offset between adjacent polars (0 for a single polar). u32, as the
     /// index arithmetic: with fewer than 2^32 values the corner indexes
@@ -328,9 +332,11 @@ impl SharedGrid {
             return None;
         }
         let re_knots: Vec<f64> = polars.iter().map(|(re, _)| *re).collect();
-        let padded = polars.iter().chain(polars.last().filter(|_| polars.len() > 1));
+        let padded = polars
+            .iter()
+            .chain(polars.last().filter(|_| polars.len() > 1));
         let values: Vec<[f64; 2]> = padded
-            .flat_map(|(_, nodes)| nodes.iter().map(|n| [n.1, n.2]))
+            .flat_map(|(_, nodes)| nodes.iter().chain(nodes.last()).map(|n| [n.1, n.2]))
             .collect();
         // Differences of values must not overflow (a + t (b - a) with t = 0).
         if values.iter().flatten().any(|v| v.abs() > MAX_GRID_VALUE) {
@@ -344,7 +350,7 @@ impl SharedGrid {
             reynolds_hi: polars[polars.len() - 1].0,
             values,
             re_stride: if polars.len() > 1 {
-                u32::try_from(alpha_knots.len()).ok()?
+                u32::try_from(alpha_knots.len() + 1).ok()?
             } else {
                 0
             },
@@ -380,10 +386,7 @@ impl SharedGrid {
         let quad = &self.values[base..base + stride + 2];
         let lo = lerp_pair(quad[0], quad[1], ta);
         let hi = lerp_pair(quad[stride], quad[stride + 1], ta);
-        // `lo + tr (hi - lo)`: one multiply-add after `tr` (the last weight
-        // ready), exactly `lo` at tr = 0, which is every Re knot's weight.
-        let cl = tr.mul_add(hi[0] - lo[0], lo[0]);
-        let cd = tr.mul_add(hi[1] - lo[1], lo[1]);
+        let [cl, cd] = lerp_pair(lo, hi, tr);
         (cl, cd)
     }
 }
@@ -399,12 +402,12 @@ impl SharedGrid {
     }
 }
 
-/// `a (1 - t) + b t` per component: exactly `a` at `t = 0` and `b` at
-/// `t = 1` (one multiply and one fused multiply-add per component).
+/// `a + t (b - a)` per component: one subtraction and one multiply-add,
+/// exactly `a` at `t = 0`, which is the weight of every knot on both axes
+/// (each knot starts a segment; the last one a weight-0 segment of its own).
 #[inline(always)]
 fn lerp_pair(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
-    let s = 1.0 - t;
-    [b[0].mul_add(t, a[0] * s), b[1].mul_add(t, a[1] * s)]
+    [t.mul_add(b[0] - a[0], a[0]), t.mul_add(b[1] - a[1], a[1])]
 }
 
 #[cfg(test)]
@@ -481,10 +484,7 @@ mod tests {
 
     /// Segment of `x` by linear search: the last knot at or below it.
     fn brute_force_segment(knots: &[f64], x: f64) -> usize {
-        knots[1..knots.len() - 1]
-            .iter()
-            .filter(|&&k| k <= x)
-            .count()
+        knots[1..].iter().filter(|&&k| k <= x).count()
     }
 
     #[test]
@@ -492,7 +492,7 @@ mod tests {
         for knots in [database_alpha_knots(), uneven_knots(), rounding_tie_knots()] {
             assert!(knots.windows(2).all(|w| w[0] < w[1]));
             let axis = Axis::new(&knots).expect("index");
-            let last_segment = knots.len() - 2;
+            let last_segment = knots.len() - 1;
             for (k, &knot) in knots.iter().enumerate() {
                 let mut probes = vec![knot];
                 if k > 0 {
@@ -507,10 +507,8 @@ mod tests {
                     assert_eq!(i, brute_force_segment(&knots, x), "x {x} near knot {k}");
                     assert!((-1e-12..=1.0 + 1e-12).contains(&t), "weight {t} at {x}");
                 }
-                // A knot is the start of its segment with weight exactly 0.
-                if k < knots.len() - 1 {
-                    assert_eq!(axis.locate(knot), (k.min(last_segment), 0.0));
-                }
+                // Every knot is the start of its segment, with weight exactly 0.
+                assert_eq!(axis.locate(knot), (k.min(last_segment), 0.0));
             }
         }
     }
