@@ -5,13 +5,22 @@
 //! Both axes are located in O(1) without a search, through buckets that hold
 //! at most one node each: the segment is the bucket's first segment plus one
 //! if the query lies at or past that node (a compare, no branch). Alpha
-//! buckets are uniform, no wider than the smallest node spacing. Re buckets
-//! are keyed by the bits of Re (exponent and top 6 mantissa bits, 64 per
-//! octave), so locating needs no logarithm; each Re bucket also carries
-//! `1 / c` and `ln c` of its centre `c`, and the weight in ln Re uses
-//! `ln Re = ln c + ln(1 + r)`, `r = Re / c - 1`, |r| <= 1/129, summed to r^6
-//! (truncation error < 3e-16: within a few ulp of `f64::ln`). The knots' ln
-//! come from the same formula, so a table Re maps exactly onto its polar.
+//! buckets are uniform, centred on multiples of a width no larger than the
+//! smallest node spacing, and found by rounding (an add of a magic constant,
+//! no float-to-int conversion); the index is built with that same rounding,
+//! so it is exact for every query. Re buckets are keyed by the bits of Re
+//! (exponent and top 6 mantissa bits, 64 per octave), so locating needs no
+//! logarithm; each Re bucket also carries `1 / c` and `ln c` of its centre
+//! `c`, and the weight in ln Re uses `ln Re = ln c + ln(1 + r)`,
+//! `r = Re / c - 1`, |r| <= 1/129, summed to r^6 (truncation error < 3e-16:
+//! within a few ulp of `f64::ln`). The knots' ln come from the same formula.
+//!
+//! Every node starts a segment on both axes (the last node of each axis a
+//! weight-0 segment of its own, over a padded copy of the last node or
+//! polar), so a node is always met with weight exactly 0 and both
+//! interpolations are `a + t (b - a)` (one multiply-add each): node values
+//! come out exactly. Values stay f64: the tests demand exact nodes and
+//! agreement with an f64 reference to 1e-12, which f32 storage would break.
 
 /// Largest bucket count built for the alpha axis (memory bound: 16 bytes each).
 const MAX_BUCKETS: usize = 1 << 16;
@@ -412,7 +421,7 @@ fn lerp_pair(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
 
 #[cfg(test)]
 mod tests {
-    use super::{Axis, ReAxis};
+    use super::{Axis, ReAxis, SharedGrid};
     use std::f64::consts::PI;
 
     /// The built-in database's alpha grid (deg): 0.5 up to 25 and from 160,
@@ -544,6 +553,34 @@ mod tests {
             worst = worst.max((axis.ln(x) - x.ln()).abs() / x.ln().abs().max(1.0));
         }
         assert!(worst < 1e-14, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn every_re_knot_starts_its_segment_with_weight_zero_even_the_highest() {
+        let knots = [1e3, 2.15e3, 4.64e3, 1e4, 2.15e4, 1e5, 1e6, 1e7];
+        let axis = ReAxis::new(&knots).expect("axis");
+        for (j, &re) in knots.iter().enumerate() {
+            assert_eq!(axis.locate(re), (j, 0.0), "Re {re}");
+            if j + 1 < knots.len() {
+                let (jm, tm) = axis.locate((re * knots[j + 1]).sqrt());
+                assert_eq!(jm, j);
+                assert!((tm - 0.5).abs() < 1e-12, "geometric mean weight {tm}");
+                let (jb, tb) = axis.locate(f64::from_bits(knots[j + 1].to_bits() - 1));
+                assert_eq!(jb, j);
+                assert!((tb - 1.0).abs() < 1e-12, "weight {tb} just below a knot");
+            }
+        }
+    }
+
+    #[test]
+    fn coefficients_too_large_to_subtract_safely_leave_the_grid() {
+        let nodes = [(-PI, 0.0, 1.0), (0.0, 2e300, 1.0), (PI, 0.0, 1.0)];
+        assert!(SharedGrid::new(&[(1e5, &nodes[..])]).is_none());
+        let nodes = [(-PI, 0.0, 1.0), (0.0, 2.0, 1.0), (PI, 0.0, 1.0)];
+        let grid = SharedGrid::new(&[(1e5, &nodes[..]), (1e6, &nodes[..])]).expect("grid");
+        assert_eq!(grid.eval(0.0, 3e5), (2.0, 1.0));
+        assert_eq!(grid.eval(PI, 1e6), (0.0, 1.0));
+        assert_eq!(grid.eval(PI / 2.0, 1e9), (1.0, 1.0));
     }
 
     #[test]
