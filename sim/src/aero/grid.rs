@@ -430,9 +430,9 @@ mod tests {
         let mut half_deg = vec![0.0];
         let mut a: f64 = 0.0;
         while a < 180.0 {
-            a += if a < 25.0 || a >= 160.0 {
+            a += if !(25.0..160.0).contains(&a) {
                 0.5
-            } else if a < 50.0 || a >= 150.0 {
+            } else if !(50.0..150.0).contains(&a) {
                 1.0
             } else {
                 2.0
@@ -444,6 +444,7 @@ mod tests {
         let mut knots: Vec<f64> = knots.iter().map(|a| a.to_radians()).collect();
         let n = knots.len();
         (knots[0], knots[n - 1]) = (-PI, PI);
+        assert_eq!(n, 351, "the database grid has 351 nodes");
         knots
     }
 
