@@ -192,7 +192,8 @@ fn re_key(reynolds: f64) -> usize {
     (reynolds.to_bits() >> (52 - RE_BUCKET_MANTISSA_BITS)) as usize
 }
 
-/// One Re bucket: as [`Bucket`], plus the centre `c` of its Re interval.
+/// One Re bucket: the segment of its smallest Re, the knot inside it (if
+/// any) and the centre `c` of its Re interval.
 #[derive(Clone, Copy, Debug)]
 struct ReBucket {
     /// Re at which segment `first + 1` starts (infinite for the last).
@@ -398,9 +399,7 @@ impl SharedGrid {
         let [cl, cd] = lerp_pair(lo, hi, tr);
         (cl, cd)
     }
-}
 
-impl SharedGrid {
     /// `(cl, cd)` of a one-polar grid (no Re dependence) in segment `i` at
     /// weight `ta`.
     #[inline(always)]
