@@ -75,6 +75,13 @@ fn bench(c: &mut Criterion) {
             s
         })
     });
+    // The path the rotor uses: one batched call per chunk of elements.
+    c.bench_function("database_naca4412_batch_x1024", |b| {
+        b.iter(|| {
+            database.coefficients_batch(black_box(&alphas), black_box(&res), &mut out);
+            out.iter().map(|co| co.cl + co.cd).sum::<f64>()
+        })
+    });
     let aerodas = builtin("naca0012_aerodas").expect("builtin");
     c.bench_function("aerodas_naca0012_x1024", |b| {
         b.iter(|| {
