@@ -96,7 +96,7 @@ impl FlightComputer {
             controller_integrator_rad: control.integrator_rad,
             spare,
             fsw_mode: mode.code(),
-            _pad0: 0,
+            mode_reason: 0,
         };
         let command = ActuatorCommand {
             echoed_sequence: frame.sequence,

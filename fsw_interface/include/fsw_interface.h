@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define ROTORSIM_INTERFACE_VERSION 2u
+#define ROTORSIM_INTERFACE_VERSION 3u
 #define ROTORSIM_RUN_ID_CAPACITY 32u
 
 /* SensorFrame.valid_mask bits: set = reading valid this frame. */
@@ -52,10 +52,10 @@ extern "C" {
 #define ROTORSIM_HANDSHAKE_FLAG_END_OF_RUN 0x01u
 
 /* iceoryx2 payload type names */
-#define ROTORSIM_SENSOR_FRAME_TYPE_NAME "rotorsim::SensorFrame::v2"
-#define ROTORSIM_ACTUATOR_COMMAND_TYPE_NAME "rotorsim::ActuatorCommand::v2"
-#define ROTORSIM_FSW_TELEMETRY_TYPE_NAME "rotorsim::FswTelemetry::v2"
-#define ROTORSIM_HANDSHAKE_TYPE_NAME "rotorsim::Handshake::v2"
+#define ROTORSIM_SENSOR_FRAME_TYPE_NAME "rotorsim::SensorFrame::v3"
+#define ROTORSIM_ACTUATOR_COMMAND_TYPE_NAME "rotorsim::ActuatorCommand::v3"
+#define ROTORSIM_FSW_TELEMETRY_TYPE_NAME "rotorsim::FswTelemetry::v3"
+#define ROTORSIM_HANDSHAKE_TYPE_NAME "rotorsim::Handshake::v3"
 
 /* One sample of every sensor, published by the plant every FSW period. */
 typedef struct rotorsim_SensorFrame {
@@ -119,7 +119,7 @@ typedef struct rotorsim_FswTelemetry {
     double controller_integrator_rad;
     double spare[4];
     uint32_t fsw_mode;
-    uint32_t _pad0;
+    uint32_t mode_reason;
 } rotorsim_FswTelemetry;
 
 _Static_assert(sizeof(rotorsim_FswTelemetry) == 88, "rotorsim_FswTelemetry size");
@@ -131,7 +131,7 @@ _Static_assert(offsetof(rotorsim_FswTelemetry, rotor_speed_setpoint_radps) == 32
 _Static_assert(offsetof(rotorsim_FswTelemetry, controller_integrator_rad) == 40, "offset");
 _Static_assert(offsetof(rotorsim_FswTelemetry, spare) == 48, "offset");
 _Static_assert(offsetof(rotorsim_FswTelemetry, fsw_mode) == 80, "offset");
-_Static_assert(offsetof(rotorsim_FswTelemetry, _pad0) == 84, "offset");
+_Static_assert(offsetof(rotorsim_FswTelemetry, mode_reason) == 84, "offset");
 
 /* Exchanged once by both sides before step 0. run_id: ASCII, NUL-padded. */
 typedef struct rotorsim_Handshake {

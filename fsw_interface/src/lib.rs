@@ -11,6 +11,7 @@ pub mod handshake;
 pub mod inproc;
 pub mod latency;
 pub mod messages;
+pub mod modes;
 pub mod service;
 pub mod shm;
 pub mod timing;
@@ -23,7 +24,7 @@ pub use transport::{FswLink, PeerStatus, PlantLink, TransportError, WaitPolicy};
 
 /// Version of the plant/FSW interface; both sides check it in the handshake.
 /// Bump it (and the `::vN` suffix of every iceoryx2 type name) on any layout change.
-pub const INTERFACE_VERSION: u32 = 2;
+pub const INTERFACE_VERSION: u32 = 3;
 
 /// Text of the C header `include/fsw_interface.h` with the same message layouts.
 pub const C_HEADER: &str = include_str!("../include/fsw_interface.h");

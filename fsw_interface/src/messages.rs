@@ -52,17 +52,17 @@ pub const ROLE_PLANT: u32 = 1;
 pub const ROLE_FSW: u32 = 2;
 
 /// iceoryx2 type name of [`SensorFrame`].
-pub const SENSOR_FRAME_TYPE_NAME: &str = "rotorsim::SensorFrame::v2";
+pub const SENSOR_FRAME_TYPE_NAME: &str = "rotorsim::SensorFrame::v3";
 /// iceoryx2 type name of [`ActuatorCommand`].
-pub const ACTUATOR_COMMAND_TYPE_NAME: &str = "rotorsim::ActuatorCommand::v2";
+pub const ACTUATOR_COMMAND_TYPE_NAME: &str = "rotorsim::ActuatorCommand::v3";
 /// iceoryx2 type name of [`FswTelemetry`].
-pub const FSW_TELEMETRY_TYPE_NAME: &str = "rotorsim::FswTelemetry::v2";
+pub const FSW_TELEMETRY_TYPE_NAME: &str = "rotorsim::FswTelemetry::v3";
 /// iceoryx2 type name of [`Handshake`].
-pub const HANDSHAKE_TYPE_NAME: &str = "rotorsim::Handshake::v2";
+pub const HANDSHAKE_TYPE_NAME: &str = "rotorsim::Handshake::v3";
 
 /// One sample of every sensor, published by the plant every FSW period.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::SensorFrame::v2")]
+#[type_name("rotorsim::SensorFrame::v3")]
 #[repr(C)]
 pub struct SensorFrame {
     /// Frame sequence number k, starting at 0, +1 per published frame.
@@ -102,7 +102,7 @@ impl SensorFrame {
 
 /// The flight software's answer to one [`SensorFrame`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::ActuatorCommand::v2")]
+#[type_name("rotorsim::ActuatorCommand::v3")]
 #[repr(C)]
 pub struct ActuatorCommand {
     /// Sequence number of the [`SensorFrame`] this command answers.
@@ -123,7 +123,7 @@ pub struct ActuatorCommand {
 
 /// The flight software's own estimates and controller state, logged beside truth.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::FswTelemetry::v2")]
+#[type_name("rotorsim::FswTelemetry::v3")]
 #[repr(C)]
 pub struct FswTelemetry {
     /// Sequence number of the [`SensorFrame`] these estimates were computed from.
@@ -140,10 +140,11 @@ pub struct FswTelemetry {
     pub controller_integrator_rad: f64,
     /// Spare slots for FSW-specific values (units defined by the FSW), logged as-is.
     pub spare: [f64; 4],
-    /// FSW mode (same meaning as [`ActuatorCommand::fsw_mode`]).
+    /// FSW mode (same meaning as [`ActuatorCommand::fsw_mode`]; codes in [`crate::modes`]).
     pub fsw_mode: u32,
-    /// Explicit padding, always zero.
-    pub _pad0: u32,
+    /// Why the FSW entered `fsw_mode` (a `REASON_*` code of [`crate::modes`]), kept
+    /// while the mode lasts; the plant logs it with every mode change.
+    pub mode_reason: u32,
 }
 
 /// Length of [`Handshake::run_id`] in bytes (ASCII, NUL-padded).
@@ -151,7 +152,7 @@ pub const RUN_ID_CAPACITY: usize = 32;
 
 /// Exchanged once by both sides before step 0; see [`Handshake::check_compatible`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rotorsim::Handshake::v2")]
+#[type_name("rotorsim::Handshake::v3")]
 #[repr(C)]
 pub struct Handshake {
     /// [`crate::INTERFACE_VERSION`] of the sender.

@@ -74,7 +74,7 @@ fn rust_layouts() -> Vec<(&'static str, usize, Vec<Field>)> {
                 controller_integrator_rad,
                 spare,
                 fsw_mode,
-                _pad0,
+                mode_reason,
             }),
         ),
         (

@@ -54,7 +54,7 @@ impl CommandState {
     ) -> Result<Option<ValidCommand>, TelemetryError> {
         match validate_command(command, &self.limits, last_published) {
             Ok(valid) => {
-                self.accept(valid, reference_step, t_s, events)?;
+                self.accept(valid, reference_step);
                 Ok(Some(valid))
             }
             Err(reason) => {
@@ -64,25 +64,13 @@ impl CommandState {
         }
     }
 
-    fn accept(
-        &mut self,
-        valid: ValidCommand,
-        reference_step: u64,
-        t_s: f64,
-        events: &mut EventLog,
-    ) -> Result<(), TelemetryError> {
+    fn accept(&mut self, valid: ValidCommand, reference_step: u64) {
         self.pending
             .push(reference_step + self.latency_steps, valid);
         self.columns.cmd_collective_deg = valid.collective_rad.to_degrees();
         self.columns.cmd_deploy = f64::from(u8::from(valid.deploy));
         self.columns.cmd_seq = valid.echoed_sequence as f64;
         self.columns.fsw_mode = f64::from(valid.fsw_mode);
-        if self.last_mode != Some(valid.fsw_mode) {
-            self.last_mode = Some(valid.fsw_mode);
-            let detail = format!("mode {} (frame {})", valid.fsw_mode, valid.echoed_sequence);
-            events.record(t_s, "fsw_mode", &detail)?;
-        }
-        Ok(())
     }
 
     fn reject(
@@ -104,20 +92,44 @@ impl CommandState {
         Ok(())
     }
 
-    /// Notes FSW telemetry for the FSW columns.
-    pub(super) fn note_telemetry(&mut self, t: &FswTelemetry) {
+    /// Notes FSW telemetry for the FSW columns; a change of its mode is an
+    /// `fsw_mode` event with the mode's name and the FSW's reason
+    /// ([`fsw_interface::modes`]).
+    pub(super) fn note_telemetry(
+        &mut self,
+        t: &FswTelemetry,
+        t_s: f64,
+        events: &mut EventLog,
+    ) -> Result<(), TelemetryError> {
+        if self.last_mode != Some(t.fsw_mode) {
+            self.last_mode = Some(t.fsw_mode);
+            events.record(t_s, "fsw_mode", &mode_change_detail(t))?;
+        }
         let c = &mut self.columns;
         c.fsw_alt_est_m = finite_or_zero(t.estimated_altitude_m);
         c.fsw_vz_est_mps = finite_or_zero(t.estimated_vertical_speed_up_mps);
         c.fsw_q_est_pa = finite_or_zero(t.estimated_dynamic_pressure_pa);
         c.fsw_rpm_setpoint_rpm = finite_or_zero(t.rotor_speed_setpoint_radps / RADPS_PER_RPM);
         c.fsw_integrator_deg = finite_or_zero(t.controller_integrator_rad.to_degrees());
+        Ok(())
     }
 
     /// The command acting from step `step` on, if one becomes due now.
     pub(super) fn take_due(&mut self, step: u64) -> Option<ValidCommand> {
         self.pending.take_due(step)
     }
+}
+
+/// `"mode 2 DEPLOY (frame 300): estimated height below the deploy altitude"`;
+/// codes not in [`fsw_interface::modes`] are given as numbers.
+fn mode_change_detail(t: &FswTelemetry) -> String {
+    let name = fsw_interface::modes::mode_name(t.fsw_mode).unwrap_or("custom");
+    let reason = fsw_interface::modes::reason_text(t.mode_reason)
+        .map_or_else(|| format!("reason {}", t.mode_reason), str::to_string);
+    format!(
+        "mode {} {name} (frame {}): {reason}",
+        t.fsw_mode, t.echoed_sequence
+    )
 }
 
 /// FSW telemetry is logged, never used by the physics; a non-finite estimate

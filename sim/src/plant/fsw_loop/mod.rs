@@ -578,7 +578,9 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             if telemetry.echoed_sequence > seq {
                 break;
             }
-            self.commands.note_telemetry(&telemetry);
+            let t_s = self.plant.time_s();
+            self.commands
+                .note_telemetry(&telemetry, t_s, &mut self.events)?;
             if telemetry.echoed_sequence == seq {
                 break;
             }

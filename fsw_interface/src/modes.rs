@@ -1,0 +1,108 @@
+//! Shared vocabulary of FSW modes and mode-change reasons.
+//!
+//! The FSW reports its mode in [`crate::ActuatorCommand::fsw_mode`] and
+//! [`crate::FswTelemetry::fsw_mode`], and why it entered that mode in
+//! [`crate::FswTelemetry::mode_reason`]. The plant logs every change with the
+//! names below. An FSW may use codes not listed here (from
+//! [`FIRST_CUSTOM_CODE`] on); they are logged as numbers.
+
+/// Mode code: no mode reported yet (before the first command).
+pub const MODE_NONE: u32 = 0;
+/// Mode: armed, rotor stowed, waiting for the deployment conditions.
+pub const MODE_ARMED: u32 = 1;
+/// Mode: deployment commanded (release latch fired, rotor unfolding).
+pub const MODE_DEPLOY: u32 = 2;
+/// Mode: rotor deployed and spinning up towards its speed set point.
+pub const MODE_SPIN_UP: u32 = 3;
+/// Mode: steady autorotation, rotor speed controlled by collective.
+pub const MODE_AUTOROTATION: u32 = 4;
+/// Mode: flare, rotor energy traded for thrust before touchdown.
+pub const MODE_FLARE: u32 = 5;
+/// Mode: on the ground.
+pub const MODE_TOUCHDOWN: u32 = 6;
+/// Mode: safe state after a failure the sequencer cannot fly through.
+pub const MODE_SAFE: u32 = 7;
+/// Mode: ascent or coast before arming (e.g. above the arming altitude).
+pub const MODE_COAST: u32 = 8;
+
+/// Reason code: none given.
+pub const REASON_NONE: u32 = 0;
+/// Reason: start of the run (the initial mode).
+pub const REASON_START: u32 = 1;
+/// Reason: estimated height fell below the deploy altitude (and q below its limit).
+pub const REASON_DEPLOY_ALTITUDE: u32 = 2;
+/// Reason: the backup timer expired (barometer invalid).
+pub const REASON_BACKUP_TIMER: u32 = 3;
+/// Reason: the deploy switch reads deployed.
+pub const REASON_DEPLOY_SWITCH: u32 = 4;
+/// Reason: the rotor reached its spin-up speed.
+pub const REASON_ROTOR_SPUN_UP: u32 = 5;
+/// Reason: the estimated time to impact fell below the flare threshold.
+pub const REASON_TIME_TO_IMPACT: u32 = 6;
+/// Reason: touchdown detected (height, speed or specific force).
+pub const REASON_TOUCHDOWN_DETECTED: u32 = 7;
+/// Reason: a sensor the mode needs became invalid.
+pub const REASON_SENSOR_INVALID: u32 = 8;
+/// Reason: a mode time-out expired.
+pub const REASON_TIMEOUT: u32 = 9;
+/// Reason: the rotor speed left its limits.
+pub const REASON_ROTOR_SPEED_LIMIT: u32 = 10;
+/// Reason: the estimated height rose above the arming altitude / below it (coast to armed).
+pub const REASON_ARMING_ALTITUDE: u32 = 11;
+
+/// First code an FSW may use for its own modes or reasons.
+pub const FIRST_CUSTOM_CODE: u32 = 1000;
+
+/// Name of a mode code (`None` for codes not defined here).
+pub fn mode_name(code: u32) -> Option<&'static str> {
+    Some(match code {
+        MODE_NONE => "NONE",
+        MODE_ARMED => "ARMED",
+        MODE_DEPLOY => "DEPLOY",
+        MODE_SPIN_UP => "SPIN_UP",
+        MODE_AUTOROTATION => "AUTOROTATION",
+        MODE_FLARE => "FLARE",
+        MODE_TOUCHDOWN => "TOUCHDOWN",
+        MODE_SAFE => "SAFE",
+        MODE_COAST => "COAST",
+        _ => return None,
+    })
+}
+
+/// Text of a reason code (`None` for codes not defined here).
+pub fn reason_text(code: u32) -> Option<&'static str> {
+    Some(match code {
+        REASON_NONE => "no reason given",
+        REASON_START => "start of the run",
+        REASON_DEPLOY_ALTITUDE => "estimated height below the deploy altitude",
+        REASON_BACKUP_TIMER => "backup timer expired (barometer invalid)",
+        REASON_DEPLOY_SWITCH => "deploy switch reads deployed",
+        REASON_ROTOR_SPUN_UP => "rotor reached its spin-up speed",
+        REASON_TIME_TO_IMPACT => "estimated time to impact below the flare threshold",
+        REASON_TOUCHDOWN_DETECTED => "touchdown detected",
+        REASON_SENSOR_INVALID => "a sensor the mode needs is invalid",
+        REASON_TIMEOUT => "mode time-out",
+        REASON_ROTOR_SPEED_LIMIT => "rotor speed outside its limits",
+        REASON_ARMING_ALTITUDE => "estimated height crossed the arming altitude",
+        _ => return None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_defined_code_has_a_distinct_name() {
+        let names: Vec<&str> = (0..FIRST_CUSTOM_CODE).filter_map(mode_name).collect();
+        assert_eq!(names.len(), 9);
+        let mut unique = names.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len());
+        assert_eq!(mode_name(MODE_FLARE), Some("FLARE"));
+        assert_eq!(mode_name(FIRST_CUSTOM_CODE), None);
+        assert_eq!(reason_text(FIRST_CUSTOM_CODE + 3), None);
+        assert!((0..=REASON_ARMING_ALTITUDE).all(|c| reason_text(c).is_some()));
+    }
+}
