@@ -11,6 +11,10 @@ use sim::plant::summary::Outcome;
 /// Physics columns (everything before the command and FSW columns).
 const PHYSICS_COLUMNS: usize = 30;
 
+/// Ideal actuators: no release latch delay, no servo lag or rate limit.
+const IDEAL_ACTUATORS: &str = "\n[actuators.deploy]\nlatch_delay_s = 0.0\n\
+    [actuators.collective]\ntime_constant_s = 0.0\nrate_limit_deg_s = inf\n";
+
 #[test]
 fn lands_and_deploys_within_one_frame_plus_latency_of_the_crossing() {
     let (result, dir) = TestRun::new(SCENARIO, "lands").run(deploy_below());
@@ -31,14 +35,17 @@ fn lands_and_deploys_within_one_frame_plus_latency_of_the_crossing() {
     let (t, alt) = (column(&header, "t_s"), column(&header, "alt_m"));
     let crossing_s = rows.iter().find(|r| r[alt] <= 55.0).expect("crossing")[t];
     let deploy_s = summary.deploy_time_s.expect("deployed");
-    let (period_s, latency_s, dt_s) = (0.01, 0.002, 0.001);
+    // The default release latch delay, 0.05 s, follows the command.
+    let (period_s, latency_s, dt_s, latch_s) = (0.01, 0.002, 0.001, 0.05);
+    let commanded_s = summary.deploy_commanded_time_s.expect("commanded");
+    assert!((deploy_s - commanded_s - latch_s).abs() < 1e-9);
     assert!(
-        deploy_s >= crossing_s + latency_s - 1e-9,
-        "{deploy_s} vs {crossing_s}"
+        commanded_s >= crossing_s + latency_s - 1e-9,
+        "{commanded_s} vs {crossing_s}"
     );
     assert!(
-        deploy_s <= crossing_s + period_s + latency_s + dt_s,
-        "{deploy_s} vs {crossing_s}"
+        commanded_s <= crossing_s + period_s + latency_s + dt_s,
+        "{commanded_s} vs {crossing_s}"
     );
     // The open-loop [deployment] trigger (t = 1 s exactly) was not used.
     assert!(deploy_s > 1.0 + 1e-9, "{deploy_s}");
@@ -98,7 +105,7 @@ fn closed_loop_with_the_open_loop_inputs_matches_the_open_loop_trajectory() {
         &text,
         "actuator_latency_s = 0.002",
         "actuator_latency_s = 0.0",
-    );
+    ) + IDEAL_ACTUATORS;
     let (open, open_dir) = open_loop(&text, "match-open");
     let at_one_second: Behaviour = Box::new(|frame, hs| {
         let deploy = frame.sim_time_ns >= 1_000_000_000;
@@ -136,7 +143,7 @@ fn a_collective_step_takes_effect_exactly_one_latency_later() {
         &text,
         "actuator_latency_s = 0.002",
         "actuator_latency_s = 0.003",
-    );
+    ) + IDEAL_ACTUATORS;
     let step_at_half_second: Behaviour = Box::new(|frame, _| {
         let collective_deg: f64 = if frame.sim_time_ns >= 500_000_000 {
             -5.0

@@ -171,7 +171,10 @@ fn hold_policy_deploys_a_stowed_rotor_and_goes_on_without_the_fsw() {
     let (result, dir) = TestRun::new(&text, "hold").run(exits_at_frame_30);
     let summary = result.expect("run");
     assert_eq!(summary.outcome, Outcome::TimeLimit);
-    assert_eq!(summary.deploy_time_s, Some(0.3));
+    // The safe deploy fires the release latch; the rotor is free one default
+    // latch delay (0.05 s) later.
+    assert_eq!(summary.deploy_commanded_time_s, Some(0.3));
+    assert_eq!(summary.deploy_time_s, Some(0.35));
     let timing = summary.timing.unwrap();
     assert_eq!(timing.fsw_lost_time_s, Some(0.3));
     assert_eq!(timing.frames, 300);

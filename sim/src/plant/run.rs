@@ -4,7 +4,7 @@
 use super::forces::ForceReport;
 use super::model::PlantError;
 use super::stepper::Plant;
-use super::summary::{DescentWindow, FswSummary, Outcome, Summary};
+use super::summary::{DescentWindow, FswSummary, Outcome, RotorSpeedStats, Summary};
 use super::touchdown::Touchdown;
 use crate::telemetry::{
     CsvSink, EventLog, FswColumns, TELEMETRY_COLUMNS, TelemetryError, TelemetryRow,
@@ -107,6 +107,7 @@ pub fn run_open_loop(
         if schedule.is_due(k) {
             log_row(&mut telemetry, &mut stats, &plant, t0, &s0)?;
         }
+        stats.observe_step(&plant);
         check_reynolds(&mut events, &mut stats, &plant, t0)?;
         if let Some(t_s) = event.deployed_s {
             let alt_m = plant.model().ground_altitude_m + s0.altitude_m();
@@ -246,9 +247,11 @@ mod tests {
     }
 }
 
-/// Extremes and counters gathered from the logged rows.
+/// Extremes and counters gathered from the logged rows (and, for the rotor
+/// speed, from every step).
 #[derive(Debug, Default)]
 pub(super) struct RunStats {
+    rotor: RotorSpeedStats,
     rows: u64,
     deploy: Option<(f64, f64, f64)>,
     peak_rpm: f64,
@@ -373,6 +376,20 @@ pub(super) fn log_touchdown_with(
 }
 
 impl RunStats {
+    /// Statistics whose rotor spin-up is the first step at or above `setpoint_rpm`.
+    pub(super) fn with_spin_up_setpoint_rpm(setpoint_rpm: f64) -> Self {
+        Self {
+            rotor: RotorSpeedStats::new(Some(setpoint_rpm)),
+            ..Self::default()
+        }
+    }
+
+    /// Notes the state at the end of a step (rotor speed extremes).
+    pub(super) fn observe_step(&mut self, plant: &Plant) {
+        let rpm = plant.state().rotor_speed_rpm();
+        self.rotor.observe(plant.time_s(), rpm);
+    }
+
     fn observe(&mut self, row: &TelemetryRow, report: &ForceReport) {
         self.rows += 1;
         self.peak_rpm = self.peak_rpm.max(row.rotor_rpm);
@@ -419,12 +436,18 @@ impl RunStats {
             touchdown_time_s: touchdown.map(|td| td.time_s),
             touchdown_vertical_speed_mps: touchdown.map(|td| td.vertical_speed_mps()),
             touchdown_horizontal_speed_mps: touchdown.map(|td| td.horizontal_speed_mps()),
+            deploy_commanded_time_s: plant.deploy_commanded_time_s(),
             deploy_time_s: self.deploy.map(|d| d.0),
             deploy_altitude_m: self.deploy.map(|d| d.1),
             deploy_dynamic_pressure_pa: self.deploy.map(|d| d.2),
             terminal_descent_rate_mps: self.window.steady_rate_mps(),
             peak_rotor_rpm: self.peak_rpm,
             final_rotor_rpm: plant.state().rotor_speed_rpm(),
+            rotor_rpm_max: self.rotor.max_rpm(),
+            rotor_rpm_min_after_spin_up: self.rotor.min_after_spin_up_rpm(),
+            rotor_spin_up_time_s: self.rotor.spin_up_time_s(),
+            time_in_mode_s: None,
+            estimator: None,
             peak_thrust_n: self.peak_thrust_n,
             peak_abs_torque_nm: self.peak_abs_torque_nm,
             peak_load_factor: self.peak_load_factor,

@@ -3,12 +3,20 @@
 //!
 //! Time is the integer step count; sim time = step * dt (no accumulated
 //! floating-point clock). The collective is actuator state handed to the
-//! derivative through its inputs; deployment comes either from the scenario's
-//! schedule (open loop) or from commands ([`Plant::into_commanded`]).
+//! derivative through its inputs.
+//!
+//! Open loop: the collective is the scenario's fixed value and the
+//! `[deployment]` trigger releases the rotor. Closed loop
+//! ([`Plant::into_commanded`]): the collective is the position of a
+//! [`CollectiveServo`], stepped once at the start of every step from the
+//! command in force ([`Plant::command_collective_rad`]), and the rotor is
+//! released by a [`DeployLatch`] a fixed number of steps after
+//! [`Plant::command_deploy`] (irreversibly).
 
 use super::forces::{ForceReport, StageInputs, derivative};
 use super::model::{DeployTrigger, PlantError, PlantModel};
 use super::touchdown::{Touchdown, find_ground_crossing};
+use crate::actuators::{CollectiveServo, DeployLatch};
 use crate::dynamics::rk4_vehicle_step;
 use crate::rotor::InflowState;
 use crate::vehicle::{StateVector, VehicleState};
@@ -30,9 +38,16 @@ pub struct Plant {
     step: u64,
     release_s: Option<f64>,
     collective_rad: f64,
-    commanded: bool,
+    commanded: Option<CommandedActuators>,
     inflow: InflowState,
     last_report: ForceReport,
+}
+
+/// The closed loop's actuators.
+#[derive(Clone, Copy, Debug)]
+struct CommandedActuators {
+    servo: CollectiveServo,
+    latch: DeployLatch,
 }
 
 /// Unfold time used when a commanded deployment meets a scenario without a
@@ -50,7 +65,7 @@ impl Plant {
             step: 0,
             release_s: None,
             collective_rad,
-            commanded: false,
+            commanded: None,
             inflow: InflowState::default(),
             last_report: ForceReport::default(),
         };
@@ -79,13 +94,19 @@ impl Plant {
         self.state
     }
 
-    /// This plant with deployment under command ([`Plant::release_now`])
-    /// instead of the scenario's trigger, and a deployment plan (the
-    /// scenario's unfold time, or [`DEFAULT_UNFOLD_TIME_S`]) when the rotor
-    /// has none. Any release already done by the trigger at step 0 is undone;
-    /// after step 0 the plant is returned unchanged but for the mode.
-    pub fn into_commanded(mut self) -> Result<Self, PlantError> {
-        self.commanded = true;
+    /// This plant under command: the collective follows `servo` (which should
+    /// start at [`Plant::collective_rad`]) and the rotor is released by `latch`
+    /// instead of the scenario's trigger; a deployment plan (the scenario's
+    /// unfold time, or [`DEFAULT_UNFOLD_TIME_S`]) is added when the rotor has
+    /// none. Any release already done by the trigger at step 0 is undone;
+    /// after step 0 only the actuators are replaced.
+    pub fn into_commanded(
+        mut self,
+        servo: CollectiveServo,
+        latch: DeployLatch,
+    ) -> Result<Self, PlantError> {
+        self.commanded = Some(CommandedActuators { servo, latch });
+        self.collective_rad = servo.position_rad();
         if self.step == 0 {
             self.release_s = None;
             if self.model.deployment.is_none() && self.model.rotor.is_some() {
@@ -99,32 +120,57 @@ impl Plant {
         Ok(self)
     }
 
-    /// True when deployment follows commands ([`Plant::into_commanded`]).
+    /// True when the actuators follow commands ([`Plant::into_commanded`]).
     pub fn is_commanded(&self) -> bool {
-        self.commanded
+        self.commanded.is_some()
     }
 
-    /// Releases the rotor at the current step (latched, irreversible); returns
-    /// the release time, s, when it happened now (None when already released).
-    pub fn release_now(&mut self) -> Option<f64> {
+    /// Fires the deploy latch at the current step (closed loop); returns the
+    /// current time, s, when it fired now (None: fired before, already
+    /// released, or open loop). The release follows the latch delay; nothing
+    /// undoes it.
+    pub fn command_deploy(&mut self) -> Option<f64> {
         if self.release_s.is_some() {
             return None;
         }
-        let t_s = self.time_s();
-        self.release_s = Some(t_s);
-        Some(t_s)
+        let step = self.step;
+        let fired = self.commanded.as_mut()?.latch.fire(step);
+        fired.then(|| self.time_s())
+    }
+
+    /// Time the deploy latch fired, s (closed loop, once fired).
+    pub fn deploy_commanded_time_s(&self) -> Option<f64> {
+        let fired = self.commanded.as_ref()?.latch.fired_step()?;
+        Some(self.model.time_at_step_s(fired))
+    }
+
+    /// Sets the collective command in force from the next step on, rad (closed
+    /// loop: the servo moves toward it; open loop: ignored, the collective is
+    /// fixed). The caller validates it (see [`crate::actuators::validate_command`]);
+    /// a non-finite value is refused and the previous command holds.
+    pub fn command_collective_rad(
+        &mut self,
+        command_rad: f64,
+    ) -> Result<(), crate::actuators::ServoError> {
+        match self.commanded.as_mut() {
+            Some(actuators) => actuators.servo.command(command_rad),
+            None => Ok(()),
+        }
+    }
+
+    /// The collective command in force, rad (closed loop only).
+    pub fn collective_command_rad(&self) -> Option<f64> {
+        self.commanded.as_ref().map(|a| a.servo.command_rad())
+    }
+
+    /// The collective servo (closed loop only).
+    pub fn servo(&self) -> Option<&CollectiveServo> {
+        self.commanded.as_ref().map(|a| &a.servo)
     }
 
     /// Current collective pitch (actuator position), rad.
     pub fn collective_rad(&self) -> f64 {
         self.collective_rad
-    }
-
-    /// Moves the collective actuator to `collective_rad` from the next step on.
-    /// The caller validates the value (finite, inside the actuator range): see
-    /// `crate::actuators`.
-    pub fn set_collective_rad(&mut self, collective_rad: f64) {
-        self.collective_rad = collective_rad;
     }
 
     /// Loads at the current state and actuator positions, evaluated on a copy
@@ -147,10 +193,15 @@ impl Plant {
         &self.last_report
     }
 
-    /// Advances one fixed step. The loads evaluated at the step's start state
-    /// (its first RK4 stage) become [`Plant::report`], so logging the start
-    /// state costs no extra evaluation.
+    /// Advances one fixed step: in closed loop the servo moves first (its new
+    /// position acts over the whole step) and the latch may release the rotor;
+    /// then RK4. The loads evaluated at the step's start state (its first RK4
+    /// stage) become [`Plant::report`], so logging the start state costs no
+    /// extra evaluation.
     pub fn step(&mut self) -> Result<StepEvent, PlantError> {
+        if let Some(actuators) = self.commanded.as_mut() {
+            self.collective_rad = actuators.servo.step();
+        }
         let deployed_now = self.check_deployment();
         let t0 = self.time_s();
         let dt = self.model.dt_s;
@@ -193,11 +244,17 @@ impl Plant {
         Ok(())
     }
 
-    /// Releases the rotor when its trigger holds at the current step; returns the
-    /// release time if it happened now.
+    /// Releases the rotor when its trigger (open loop) or its latch (closed
+    /// loop) says so at the current step; returns the release time if it
+    /// happened now.
     fn check_deployment(&mut self) -> Option<f64> {
-        if self.release_s.is_some() || self.commanded {
+        if self.release_s.is_some() {
             return None;
+        }
+        if let Some(actuators) = &self.commanded {
+            let released = actuators.latch.is_released_by(self.step);
+            self.release_s = released.then(|| self.time_s());
+            return self.release_s;
         }
         let plan = self.model.deployment?;
         let t_s = self.time_s();

@@ -85,8 +85,15 @@
 //! `[faults]` (optional): `fsw_kill_at_s` (>= 0 s): at this sim time the plant
 //! loop asks its caller to kill the FSW process.
 //!
+//! `[actuators]` (optional; closed loop only, see [`actuators`] for the keys,
+//! ranges and defaults): `[actuators.deploy]` `latch_delay_s` (default 0.05 s),
+//! `[actuators.collective]` `min_deg` / `max_deg` (hard stops, default the
+//! `[fsw]` collective range), `rate_limit_deg_s` (default 60 deg/s, `inf` =
+//! none), `time_constant_s` (default 0.05 s, 0 = none).
+//!
 //! `[output]` (optional): reserved; must be empty.
 
+pub mod actuators;
 mod airfoil;
 mod build;
 mod check;
@@ -110,6 +117,7 @@ pub use spec::{
     Scenario, SectionSpec, SimulationSpec, VehicleSpec,
 };
 
+pub use actuators::{ActuatorsSpec, CollectiveServoSpec, DeployActuatorSpec};
 use check::Checker;
 use raw::RawScenario;
 

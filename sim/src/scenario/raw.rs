@@ -19,6 +19,8 @@ pub(crate) struct RawScenario {
     pub environment: Option<RawEnvironment>,
     pub fsw: Option<RawFsw>,
     pub faults: Option<RawFaults>,
+    // [actuators] (issue 5, actuators)
+    pub actuators: Option<super::actuators::RawActuators>,
     #[allow(dead_code, reason = "reserved table: only checked to be empty")]
     pub output: Option<RawOutput>,
 }

@@ -31,6 +31,9 @@ pub struct Scenario {
     pub fsw: FswSpec,
     /// `[faults]`: injected faults (none by default).
     pub faults: FaultsSpec,
+    /// `[actuators]`: the closed loop's deploy latch and collective servo
+    /// (defaults when absent; unused by the open-loop run).
+    pub actuators: super::actuators::ActuatorsSpec,
 }
 
 impl Scenario {

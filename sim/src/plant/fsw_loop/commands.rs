@@ -19,6 +19,7 @@ pub(super) struct CommandState {
     pending: PendingCommands,
     columns: FswColumns,
     last_mode: Option<u32>,
+    last_command_mode: Option<u32>,
     pub(super) rejected: u64,
     pub(super) stale: u64,
 }
@@ -31,6 +32,7 @@ impl CommandState {
             pending: PendingCommands::new(),
             columns: FswColumns::default(),
             last_mode: None,
+            last_command_mode: None,
             rejected: 0,
             stale: 0,
         }
@@ -71,6 +73,15 @@ impl CommandState {
         self.columns.cmd_deploy = f64::from(u8::from(valid.deploy));
         self.columns.cmd_seq = valid.echoed_sequence as f64;
         self.columns.fsw_mode = f64::from(valid.fsw_mode);
+        self.last_command_mode = Some(valid.fsw_mode);
+    }
+
+    /// The FSW mode in force: the one its telemetry last reported, else the
+    /// one of its last valid command, else `MODE_NONE`.
+    pub(super) fn mode_in_force(&self) -> u32 {
+        self.last_mode
+            .or(self.last_command_mode)
+            .unwrap_or(fsw_interface::modes::MODE_NONE)
     }
 
     fn reject(

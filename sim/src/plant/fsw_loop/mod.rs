@@ -7,6 +7,11 @@
 //! publishes a [`fsw_interface::SensorFrame`] built from the truth by
 //! [`crate::sensors`]; commands are validated by [`crate::actuators`] and act
 //! from the first step at or after their reference time + the actuator latency.
+//! A command in force drives the plant's actuators (`[actuators]`): the
+//! collective servo moves toward its collective once per step (lag, rate
+//! limit, hard stops), and its deploy request fires the release latch
+//! (`deploy_commanded` event), which releases the rotor `latch_delay_s` later
+//! (`deploy` event), irreversibly.
 //!
 //! - [`LoopMode::Lockstep`]: after publishing frame k the plant waits for the
 //!   command echoing k (stale ones skipped; waits in slices of [`WAIT_SLICE`]
@@ -30,8 +35,12 @@
 //! Outputs: `telemetry.csv` (with the command and FSW columns), `events.csv`,
 //! and `timing.csv` (one row per frame: wall stamps, round trip, FSW compute,
 //! late and lost flags); all flushed at least every 64 rows and on every exit.
+//! The summary adds the time in each FSW mode (per step, from the mode the FSW
+//! last reported), the estimator errors (per frame, the FSW telemetry against
+//! the truth at that frame) and the rotor speed extremes after spin-up.
 
 mod commands;
+mod estimates;
 mod frames;
 mod handshake;
 mod pacing;
@@ -41,13 +50,14 @@ use super::run::{
     log_touchdown_with, record_deploy,
 };
 use super::stepper::Plant;
-use super::summary::{FswSummary, Outcome, Summary, TimingSummary};
+use super::summary::{FswSummary, ModeClock, ModeInForce, Outcome, Summary, TimingSummary};
 use super::touchdown::Touchdown;
-use crate::actuators::{ActuatorLimits, latency_steps};
-use crate::scenario::{FaultsSpec, FswSpec, OnLost, Scenario};
+use crate::actuators::{ActuatorLimits, CollectiveServo, DeployLatch, ServoParams, latency_steps};
+use crate::scenario::{ActuatorsSpec, FaultsSpec, FswSpec, OnLost, Scenario};
 use crate::sensors::{SensorSuite, Truth};
 use crate::telemetry::{CsvSink, EventLog, TELEMETRY_COLUMNS};
 use commands::CommandState;
+use estimates::EstimateCheck;
 use frames::FrameTracker;
 use fsw_interface::transport::monotonic_now_ns;
 use fsw_interface::{Handshake, PeerStatus, PlantLink};
@@ -92,6 +102,8 @@ pub struct LoopConfig {
     pub fsw: FswSpec,
     /// The scenario's `[faults]` section.
     pub faults: FaultsSpec,
+    /// The scenario's `[actuators]` section.
+    pub actuators: ActuatorsSpec,
     /// Run id sent in the handshake (must be a valid service run id).
     pub run_id: String,
     /// `summary.json` `fsw.mode`: `child`, `command`, `external` or `inproc`.
@@ -110,6 +122,7 @@ impl LoopConfig {
             mode,
             fsw: scenario.fsw,
             faults: scenario.faults,
+            actuators: scenario.actuators,
             run_id: run_id.into(),
             fsw_label: fsw_label.into(),
         }
@@ -167,8 +180,8 @@ pub fn run_closed_loop<L: PlantLink>(
     progress: impl FnMut(&Progress),
 ) -> Result<Summary, RunError> {
     let wall_start = Instant::now();
-    let plant = plant.into_commanded()?;
     let (rates, steps) = loop_rates(&plant, config)?;
+    let plant = commanded_plant(plant, config, &rates)?;
     let ground_pressure_pa = crate::atmosphere::us76(plant.model().ground_altitude_m)
         .map_err(|source| crate::plant::PlantError::Atmosphere { t_s: 0.0, source })?
         .pressure_pa;
@@ -186,6 +199,23 @@ pub fn run_closed_loop<L: PlantLink>(
         touchdown,
         wall_start.elapsed().as_secs_f64(),
     ))
+}
+
+/// `plant` with the closed loop's actuators of `config.actuators`: the servo
+/// at rest at the plant's collective, the latch delay in whole steps.
+fn commanded_plant(plant: Plant, config: &LoopConfig, rates: &LoopRates) -> Result<Plant, RunError> {
+    let spec = config.actuators.collective;
+    let params = ServoParams {
+        min_rad: spec.min_rad,
+        max_rad: spec.max_rad,
+        rate_limit_radps: spec.rate_limit_radps,
+        time_constant_s: spec.time_constant_s,
+    };
+    let servo = CollectiveServo::new(params, plant.model().dt_s, plant.collective_rad())
+        .map_err(|err| RunError::Config(format!("[actuators.collective]: {err}")))?;
+    let latch_ns = (config.actuators.deploy.latch_delay_s * 1e9).round() as u64;
+    let latch = DeployLatch::new(latency_steps(latch_ns, rates.dt_ns));
+    Ok(plant.into_commanded(servo, latch)?)
 }
 
 /// The integer rates and step counts of `config` on `plant`'s step.
@@ -240,6 +270,8 @@ struct Loop<'a, L: PlantLink> {
     schedule: LogSchedule,
     sensors: SensorSuite,
     commands: CommandState,
+    mode_clock: ModeClock,
+    estimates: EstimateCheck,
     connected: bool,
     force_deploy: bool,
     handshake: Option<Handshake>,
@@ -285,10 +317,14 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             telemetry,
             events,
             frames,
-            stats: RunStats::default(),
+            stats: RunStats::with_spin_up_setpoint_rpm(
+                config.fsw.rotor_speed_setpoint_radps / crate::units::RADPS_PER_RPM,
+            ),
             schedule,
             sensors: SensorSuite::ideal(),
             commands: CommandState::new(limits, steps.latency),
+            mode_clock: ModeClock::new(),
+            estimates: EstimateCheck::default(),
             connected: false,
             force_deploy: false,
             handshake: None,
@@ -366,7 +402,8 @@ impl<'a, L: PlantLink> Loop<'a, L> {
 
     /// Applies due commands, steps the physics once and logs; `Some` ends the run.
     fn physics_step(&mut self, k: u64) -> Result<Option<End>, RunError> {
-        let deployed_now = self.apply_due(k);
+        self.apply_due(k)?;
+        let mode = self.mode_in_force();
         let (t0, s0) = (self.plant.time_s(), self.plant.state());
         let event = match self.plant.step() {
             Ok(event) => event,
@@ -387,12 +424,14 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             )?;
         }
         check_reynolds(&mut self.events, &mut self.stats, &self.plant, t0)?;
-        if let Some(t_s) = deployed_now {
+        self.stats.observe_step(&self.plant);
+        if let Some(t_s) = event.deployed_s {
             let alt_m = self.plant.model().ground_altitude_m + s0.altitude_m();
             let report = self.plant.report();
             record_deploy(&mut self.events, &mut self.stats, alt_m, report, t_s)?;
         }
         if let Some(td) = event.touchdown {
+            self.mode_clock.tick_partial(mode, td.time_s - t0);
             log_touchdown_with(
                 &mut self.telemetry,
                 &mut self.stats,
@@ -408,22 +447,37 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             self.events.record(td.time_s, "touchdown", &detail)?;
             return Ok(Some((Outcome::Landed, None, Some(td))));
         }
+        self.mode_clock.tick(mode);
         Ok(None)
     }
 
-    /// Moves the actuators to the command due at step `k`; returns the release
-    /// time when the rotor deploys now.
-    fn apply_due(&mut self, k: u64) -> Option<f64> {
+    /// The mode the coming step runs in (the FSW's last report, or lost).
+    fn mode_in_force(&self) -> ModeInForce {
+        if self.connected {
+            ModeInForce::Reported(self.commands.mode_in_force())
+        } else {
+            ModeInForce::Lost
+        }
+    }
+
+    /// Puts the command due at step `k` in force: the servo's collective, and
+    /// a deploy request fires the release latch (`deploy_commanded` event).
+    fn apply_due(&mut self, k: u64) -> Result<(), RunError> {
         let mut deploy = std::mem::take(&mut self.force_deploy);
         if let Some(command) = self.commands.take_due(k) {
-            self.plant.set_collective_rad(command.collective_rad);
+            self.plant
+                .command_collective_rad(command.collective_rad)
+                .map_err(|err| RunError::Config(err.to_string()))?;
             deploy |= command.deploy;
         }
-        if deploy {
-            self.plant.release_now()
-        } else {
-            None
+        if deploy && let Some(t_s) = self.plant.command_deploy() {
+            let latch_s = self.config.actuators.deploy.latch_delay_s;
+            let detail = format!(
+                "release latch fired; release after actuators.deploy.latch_delay_s = {latch_s} s"
+            );
+            self.events.record(t_s, "deploy_commanded", &detail)?;
         }
+        Ok(())
     }
 
     /// Logs the row of the current state and ends the run with `outcome`.
@@ -491,6 +545,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
         self.link.send_frame(&frame)?;
         self.frames
             .published(seq, self.plant.time_s(), frame.plant_publish_wall_ns)?;
+        self.estimates.published(seq, self.plant.time_s(), &state);
         Ok(Ok(()))
     }
 
@@ -581,6 +636,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             let t_s = self.plant.time_s();
             self.commands
                 .note_telemetry(&telemetry, t_s, &mut self.events)?;
+            self.estimates.telemetry(&telemetry);
             if telemetry.echoed_sequence == seq {
                 break;
             }
@@ -621,9 +677,10 @@ impl<'a, L: PlantLink> Loop<'a, L> {
                 Some(format!("FSW lost: {reason}")),
             )),
             OnLost::Hold => {
-                if self.plant.release_time_s().is_none() {
+                let stowed = self.plant.release_time_s().is_none();
+                if stowed && self.plant.deploy_commanded_time_s().is_none() {
                     self.force_deploy = true;
-                    let detail = "rotor still stowed: deploying now (fsw.on_lost = hold)";
+                    let detail = "rotor still stowed: firing the release latch now (fsw.on_lost = hold)";
                     self.events.record(t_s, "safe_deploy", detail)?;
                 }
                 Ok(Flow::Continue)
@@ -723,6 +780,8 @@ impl<'a, L: PlantLink> Loop<'a, L> {
                 .into_summary(info, &self.plant, outcome, error, touchdown, wall_time_s);
         summary.fsw = fsw;
         summary.timing = Some(timing);
+        summary.time_in_mode_s = Some(self.mode_clock.seconds(self.plant.model().dt_s));
+        summary.estimator = self.estimates.errors().summary();
         summary
     }
 }

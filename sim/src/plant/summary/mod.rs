@@ -1,7 +1,19 @@
 //! `summary.json`: the figures of one run.
+//!
+//! - [`rotor_speed`]: rotor speed extremes, per step (spin-up defined there);
+//! - [`mode_time`]: time in each FSW mode, per step;
+//! - [`estimator`]: FSW estimates against truth, per frame.
+
+pub mod estimator;
+pub mod mode_time;
+pub mod rotor_speed;
+
+pub use estimator::{ErrorStats, EstimateSample, EstimatorErrors, EstimatorSummary};
+pub use mode_time::{FSW_LOST_KEY, ModeClock, ModeInForce};
+pub use rotor_speed::RotorSpeedStats;
 
 use serde::Serialize;
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -121,6 +133,10 @@ pub struct Summary {
     pub touchdown_vertical_speed_mps: Option<f64>,
     /// Horizontal speed over the ground at touchdown, m/s.
     pub touchdown_horizontal_speed_mps: Option<f64>,
+    /// Time the deploy command took effect (the release latch fired), s
+    /// (closed loop; null in open loop or when never commanded). The release
+    /// follows `actuators.deploy.latch_delay_s` later (`deploy_time_s`).
+    pub deploy_commanded_time_s: Option<f64>,
     /// Rotor release time, s.
     pub deploy_time_s: Option<f64>,
     /// Geometric altitude at rotor release, m.
@@ -134,6 +150,20 @@ pub struct Summary {
     pub peak_rotor_rpm: f64,
     /// Rotor speed at the end, rpm.
     pub final_rotor_rpm: f64,
+    /// Highest rotor speed over every plant step, rpm.
+    pub rotor_rpm_max: f64,
+    /// Lowest rotor speed over every plant step from spin-up on, rpm: spin-up
+    /// is the first step at or above the FSW set point `fsw.rotor_rpm_setpoint`
+    /// (null in open loop or when the set point was never reached).
+    pub rotor_rpm_min_after_spin_up: Option<f64>,
+    /// Sim time the rotor first reached the FSW set point, s (null: never, or open loop).
+    pub rotor_spin_up_time_s: Option<f64>,
+    /// Sim time per FSW mode, s, keyed by mode name (`fsw_interface::modes::mode_name`;
+    /// `NONE` before the first report, `FSW_LOST` while the FSW is lost), from the
+    /// mode the FSW last reported; the values add up to `sim_time_s` (null in open loop).
+    pub time_in_mode_s: Option<BTreeMap<String, f64>>,
+    /// FSW estimates against truth (null in open loop or without a valid estimate).
+    pub estimator: Option<EstimatorSummary>,
     /// Peak rotor thrust, N.
     pub peak_thrust_n: f64,
     /// Peak rotor torque magnitude, N m.
