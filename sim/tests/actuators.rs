@@ -46,7 +46,10 @@ fn servo_rate_limit_gives_a_straight_ramp_of_the_limit_slope() {
     let per_step_rad = 60f64.to_radians() * DT_S;
     // 10 deg at 60 deg/s: 166 full steps of 0.06 deg, then the remainder.
     for (k, p) in positions.iter().take(166).enumerate() {
-        assert!((p - per_step_rad * (k + 1) as f64).abs() < 1e-12, "step {k}");
+        assert!(
+            (p - per_step_rad * (k + 1) as f64).abs() < 1e-12,
+            "step {k}"
+        );
     }
     assert_eq!(positions[166], target_rad);
     assert!(positions[166..].iter().all(|&p| p == target_rad));
@@ -62,7 +65,11 @@ fn servo_hard_stops_hold_the_position_whatever_the_command() {
     s.command(10f64.to_radians()).unwrap();
     assert_eq!(s.step(), 5f64.to_radians());
     assert!(s.at_stop());
-    assert_eq!(s.command_rad(), 10f64.to_radians(), "the command is not clamped");
+    assert_eq!(
+        s.command_rad(),
+        10f64.to_radians(),
+        "the command is not clamped"
+    );
     s.command((-12f64).to_radians()).unwrap();
     assert_eq!(s.step(), (-5f64).to_radians());
     s.command(1f64.to_radians()).unwrap();
@@ -78,7 +85,12 @@ fn scenario_text(t_end_s: f64, extra: &str) -> String {
 /// An FSW that requests deployment only in the frames whose sim time lies in
 /// `from_ns..until_ns` (a later deploy = 0 must change nothing) and holds
 /// `collective_deg` after `collective_from_ns`.
-fn deploy_pulse(from_ns: u64, until_ns: u64, collective_from_ns: u64, collective_deg: f64) -> Behaviour {
+fn deploy_pulse(
+    from_ns: u64,
+    until_ns: u64,
+    collective_from_ns: u64,
+    collective_deg: f64,
+) -> Behaviour {
     Box::new(move |frame, hs| {
         let t = frame.sim_time_ns;
         let deploy = (from_ns..until_ns).contains(&t);
@@ -112,7 +124,10 @@ fn the_latch_releases_a_whole_number_of_steps_after_the_command_takes_effect() {
     let (header, rows) = telemetry(&dir);
     let (t, fraction) = (column(&header, "t_s"), column(&header, "deploy_fraction"));
     let first_open = rows.iter().find(|r| r[fraction] > 0.0).expect("opens")[t];
-    assert_eq!(first_open, 0.241, "loads ramp in over the unfold time after the release");
+    assert_eq!(
+        first_open, 0.241,
+        "loads ramp in over the unfold time after the release"
+    );
 }
 
 #[test]
@@ -120,8 +135,12 @@ fn deployment_is_irreversible_a_later_deploy_0_changes_nothing() {
     // One single frame requests deployment; every later one says 0, even
     // during the latch delay.
     let text = scenario_text(1.5, "");
-    let (result, dir) =
-        TestRun::new(&text, "irreversible").run(deploy_pulse(300_000_000, 300_000_001, u64::MAX, 0.0));
+    let (result, dir) = TestRun::new(&text, "irreversible").run(deploy_pulse(
+        300_000_000,
+        300_000_001,
+        u64::MAX,
+        0.0,
+    ));
     let summary = result.expect("run");
     assert_eq!(summary.deploy_commanded_time_s, Some(0.302));
     assert_eq!(summary.deploy_time_s, Some(0.352));
@@ -136,7 +155,11 @@ fn deployment_is_irreversible_a_later_deploy_0_changes_nothing() {
     assert_eq!(last[fraction], 1.0, "the rotor is fully out all the same");
     // Never folds back: the fraction never decreases.
     assert!(rows.windows(2).all(|w| w[1][fraction] >= w[0][fraction]));
-    assert!(rows.iter().filter(|r| r[t] > 0.352 + 0.5).all(|r| r[fraction] == 1.0));
+    assert!(
+        rows.iter()
+            .filter(|r| r[t] > 0.352 + 0.5)
+            .all(|r| r[fraction] == 1.0)
+    );
     assert_eq!(events(&dir).iter().filter(|e| e.1 == "deploy").count(), 1);
 }
 
@@ -160,12 +183,18 @@ fn the_physics_uses_the_servo_position_and_telemetry_logs_both() {
             .unwrap_or_else(|| panic!("no row at {t_s}"))
     };
     assert!((at(0.301)[position] + 10.0).abs() < 1e-9);
-    assert!((at(0.301)[cmd] - 5.0).abs() < 1e-9, "the command is logged as received");
+    assert!(
+        (at(0.301)[cmd] - 5.0).abs() < 1e-9,
+        "the command is logged as received"
+    );
     // Row at 0.302 + m ms: m + 1 servo steps of 0.06 deg (rate limited).
     for m in [0u32, 10, 100] {
         let expected = -10.0 + 0.06 * f64::from(m + 1);
         let got = at(0.302 + f64::from(m) * 0.001)[position];
-        assert!((got - expected).abs() < 1e-9, "m = {m}: {got} vs {expected}");
+        assert!(
+            (got - expected).abs() < 1e-9,
+            "m = {m}: {got} vs {expected}"
+        );
     }
     let end = rows.last().unwrap();
     // The ramp ends 3 deg short (where the lag alone is slower), then the lag closes in.
@@ -181,7 +210,11 @@ fn the_open_loop_keeps_its_fixed_collective() {
     );
     let (summary, dir) = open_loop(&text, "open-fixed");
     assert_eq!(summary.deploy_commanded_time_s, None);
-    assert_eq!(summary.deploy_time_s, Some(1.0), "the [deployment] trigger is the release");
+    assert_eq!(
+        summary.deploy_time_s,
+        Some(1.0),
+        "the [deployment] trigger is the release"
+    );
     assert_eq!(summary.time_in_mode_s, None);
     let (header, rows) = telemetry(&dir);
     let position = column(&header, "collective_deg");
@@ -218,16 +251,56 @@ fn actuator_defaults_and_values_are_converted() {
 #[test]
 fn bad_actuator_values_name_the_file_the_key_and_the_allowed_range() {
     let cases = [
-        ("[actuators.deploy]\nlatch_delay_s = -0.1", "actuators.deploy.latch_delay_s", "0 <= x <= 10 s"),
-        ("[actuators.deploy]\nlatch_delay_s = nan", "actuators.deploy.latch_delay_s", "0 <= x <= 10 s"),
-        ("[actuators.collective]\ntime_constant_s = 11.0", "actuators.collective.time_constant_s", "0 <= x <= 10 s"),
-        ("[actuators.collective]\nrate_limit_deg_s = 0.0", "actuators.collective.rate_limit_deg_s", "0 < x deg/s"),
-        ("[actuators.collective]\nrate_limit_deg_s = -inf", "actuators.collective.rate_limit_deg_s", "0 < x"),
-        ("[actuators.collective]\nmin_deg = -50.0", "actuators.collective.min_deg", "-45 <= x <= 45 deg"),
-        ("[actuators.collective]\nmin_deg = 3.0\nmax_deg = 3.0", "actuators.collective.max_deg", "3 < x <= 45"),
-        ("[actuators.collective]\nmin_deg = -5.0\nmax_deg = 5.0", "rotor.collective_deg", "actuators.collective.min_deg = -5"),
-        ("[actuators.collective]\nlag_s = 0.1", "actuators.collective.lag_s", "unknown field"),
-        ("[actuators.servo]\ntime_constant_s = 0.1", "actuators.servo", "unknown field"),
+        (
+            "[actuators.deploy]\nlatch_delay_s = -0.1",
+            "actuators.deploy.latch_delay_s",
+            "0 <= x <= 10 s",
+        ),
+        (
+            "[actuators.deploy]\nlatch_delay_s = nan",
+            "actuators.deploy.latch_delay_s",
+            "0 <= x <= 10 s",
+        ),
+        (
+            "[actuators.collective]\ntime_constant_s = 11.0",
+            "actuators.collective.time_constant_s",
+            "0 <= x <= 10 s",
+        ),
+        (
+            "[actuators.collective]\nrate_limit_deg_s = 0.0",
+            "actuators.collective.rate_limit_deg_s",
+            "0 < x deg/s",
+        ),
+        (
+            "[actuators.collective]\nrate_limit_deg_s = -inf",
+            "actuators.collective.rate_limit_deg_s",
+            "0 < x",
+        ),
+        (
+            "[actuators.collective]\nmin_deg = -50.0",
+            "actuators.collective.min_deg",
+            "-45 <= x <= 45 deg",
+        ),
+        (
+            "[actuators.collective]\nmin_deg = 3.0\nmax_deg = 3.0",
+            "actuators.collective.max_deg",
+            "3 < x <= 45",
+        ),
+        (
+            "[actuators.collective]\nmin_deg = -5.0\nmax_deg = 5.0",
+            "rotor.collective_deg",
+            "actuators.collective.min_deg = -5",
+        ),
+        (
+            "[actuators.collective]\nlag_s = 0.1",
+            "actuators.collective.lag_s",
+            "unknown field",
+        ),
+        (
+            "[actuators.servo]\ntime_constant_s = 0.1",
+            "actuators.servo",
+            "unknown field",
+        ),
     ];
     for (extra, key, needle) in cases {
         let err = parse(&format!("\n{extra}\n")).expect_err(extra);

@@ -58,7 +58,6 @@ impl PendingCommands {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -60,7 +60,9 @@ pub enum ServoError {
         value_s: f64,
     },
     /// The initial position lies outside the stops.
-    #[error("servo initial position {value_rad} rad is outside the stops {min_rad} ..= {max_rad} rad")]
+    #[error(
+        "servo initial position {value_rad} rad is outside the stops {min_rad} ..= {max_rad} rad"
+    )]
     InitialOutsideStops {
         /// The position, rad.
         value_rad: f64,

@@ -83,8 +83,7 @@ pub(crate) fn build_scenario(
     let fsw = super::fsw::build_fsw(raw.fsw, &fsw_context, ck)?;
     let faults = super::fsw::build_faults(raw.faults, ck)?;
     // [actuators] (issue 5, actuators)
-    let actuators =
-        super::actuators::build_actuators(raw.actuators, &fsw, rotor.as_ref(), ck)?;
+    let actuators = super::actuators::build_actuators(raw.actuators, &fsw, rotor.as_ref(), ck)?;
     Ok(Scenario {
         name: raw.name.unwrap_or_else(|| file_stem(file)),
         description: raw.description.unwrap_or_default(),

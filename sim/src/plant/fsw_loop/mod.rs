@@ -203,7 +203,11 @@ pub fn run_closed_loop<L: PlantLink>(
 
 /// `plant` with the closed loop's actuators of `config.actuators`: the servo
 /// at rest at the plant's collective, the latch delay in whole steps.
-fn commanded_plant(plant: Plant, config: &LoopConfig, rates: &LoopRates) -> Result<Plant, RunError> {
+fn commanded_plant(
+    plant: Plant,
+    config: &LoopConfig,
+    rates: &LoopRates,
+) -> Result<Plant, RunError> {
     let spec = config.actuators.collective;
     let params = ServoParams {
         min_rad: spec.min_rad,
@@ -680,7 +684,8 @@ impl<'a, L: PlantLink> Loop<'a, L> {
                 let stowed = self.plant.release_time_s().is_none();
                 if stowed && self.plant.deploy_commanded_time_s().is_none() {
                     self.force_deploy = true;
-                    let detail = "rotor still stowed: firing the release latch now (fsw.on_lost = hold)";
+                    let detail =
+                        "rotor still stowed: firing the release latch now (fsw.on_lost = hold)";
                     self.events.record(t_s, "safe_deploy", detail)?;
                 }
                 Ok(Flow::Continue)

@@ -163,7 +163,10 @@ mod tests {
         e.observe(&sample(0.02, -1.0, 0.0));
         e.observe(&sample(0.03, 0.0, f64::INFINITY));
         let s = e.summary().unwrap();
-        assert_eq!((s.first_valid_time_s, s.frames, s.invalid_frames), (0.01, 2, 1));
+        assert_eq!(
+            (s.first_valid_time_s, s.frames, s.invalid_frames),
+            (0.01, 2, 1)
+        );
         assert!((s.altitude_error_max_m - 3.0).abs() < 1e-12);
         assert!((s.altitude_error_rms_m - 5f64.sqrt()).abs() < 1e-12);
         assert!((s.altitude_error_mean_m - 1.0).abs() < 1e-12);

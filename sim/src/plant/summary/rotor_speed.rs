@@ -61,7 +61,13 @@ mod tests {
     #[test]
     fn the_minimum_counts_only_from_the_set_point_on() {
         let mut stats = RotorSpeedStats::new(Some(1000.0));
-        for (t, rpm) in [(0.0, 0.0), (1.0, 600.0), (2.0, 1000.0), (3.0, 1200.0), (4.0, 900.0)] {
+        for (t, rpm) in [
+            (0.0, 0.0),
+            (1.0, 600.0),
+            (2.0, 1000.0),
+            (3.0, 1200.0),
+            (4.0, 900.0),
+        ] {
             stats.observe(t, rpm);
         }
         stats.observe(5.0, f64::NAN);
@@ -74,7 +80,10 @@ mod tests {
     fn no_set_point_or_never_reached_means_no_minimum() {
         let mut open = RotorSpeedStats::new(None);
         open.observe(0.0, 5000.0);
-        assert_eq!((open.max_rpm(), open.min_after_spin_up_rpm()), (5000.0, None));
+        assert_eq!(
+            (open.max_rpm(), open.min_after_spin_up_rpm()),
+            (5000.0, None)
+        );
         let mut slow = RotorSpeedStats::new(Some(1000.0));
         slow.observe(0.0, 999.0);
         assert_eq!(slow.spin_up_time_s(), None);
