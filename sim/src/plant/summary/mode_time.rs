@@ -61,7 +61,8 @@ impl ModeClock {
     pub fn seconds(&self, dt_s: f64) -> BTreeMap<String, f64> {
         let mut out: BTreeMap<String, f64> = BTreeMap::new();
         for (mode, &steps) in &self.steps {
-            *out.entry(mode.key()).or_insert(0.0) += steps as f64 * dt_s;
+            *out.entry(mode.key()).or_insert(0.0) +=
+                crate::plant::model::time_at_step_s(steps, dt_s);
         }
         for (mode, &seconds) in &self.partial_s {
             *out.entry(mode.key()).or_insert(0.0) += seconds;
