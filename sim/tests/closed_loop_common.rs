@@ -56,6 +56,10 @@ actuator_latency_s = 0.002
 timeout_s = 2.0
 handshake_timeout_s = 5.0
 deploy_altitude_m = 55.0
+
+# The test FSW deploys on the GNSS height and the tests compare with truth.
+[sensors]
+ideal = true
 "#;
 
 /// `SCENARIO` with `old` replaced by `new` (which must exist).

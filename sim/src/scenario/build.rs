@@ -82,6 +82,7 @@ pub(crate) fn build_scenario(
     };
     let fsw = super::fsw::build_fsw(raw.fsw, &fsw_context, ck)?;
     let faults = super::fsw::build_faults(raw.faults, ck)?;
+    let sensors = super::sensors::build_sensors(raw.sensors, ck)?;
     Ok(Scenario {
         name: raw.name.unwrap_or_else(|| file_stem(file)),
         description: raw.description.unwrap_or_default(),
@@ -95,6 +96,7 @@ pub(crate) fn build_scenario(
         environment,
         fsw,
         faults,
+        sensors,
     })
 }
 

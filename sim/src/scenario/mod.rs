@@ -86,6 +86,29 @@
 //! loop asks its caller to kill the FSW process.
 //!
 //! `[output]` (optional): reserved; must be empty.
+//!
+//! `[sensors]` (optional; used with flight software in the loop): `ideal`
+//! (bool, default false: every noise, bias, lag, latency, saturation and
+//! quantisation off, every rate = the frame rate; `present` and the validity
+//! envelopes still apply), and one optional section per sensor, each with
+//! `present` (bool, default true), `rate_hz` (0 < x <= 10000 Hz) and its
+//! parameters (every sigma, density, walk and resolution >= 0, 0 = off; defaults
+//! and the part they are modelled on in [`crate::sensors::params`]):
+//! `[sensors.imu]` (MPU-6000 class, 100 Hz): `accel_noise_density_mps2_per_sqrt_hz`,
+//! `accel_bias_sigma_mps2`, `accel_bias_walk_mps2_per_sqrt_s`, `accel_range_mps2`
+//! (> 0), `accel_resolution_mps2`, `gyro_noise_density_deg_s_per_sqrt_hz`,
+//! `gyro_bias_sigma_deg_s`, `gyro_bias_walk_deg_s_per_sqrt_s`, `gyro_range_deg_s`
+//! (> 0), `gyro_resolution_deg_s` (white noise as a density: per-sample sigma =
+//! density * sqrt(rate_hz)); `[sensors.baro]` (MS5611, 50 Hz): `noise_sigma_pa`,
+//! `bias_sigma_pa`, `time_constant_s` (0 ..= 10 s), `resolution_pa`,
+//! `min_pressure_pa` / `max_pressure_pa` (valid range, max > min);
+//! `[sensors.tach]` (60-tooth Hall pickup, 10 Hz): `pulses_per_rev` (1 ..=
+//! 100000); `[sensors.gnss]` (u-blox M8, 5 Hz): `latency_s` (0 ..= 10 s),
+//! `horizontal_sigma_m`, `vertical_sigma_m`, `velocity_sigma_mps`,
+//! `position_resolution_m`, `velocity_resolution_mps`, `ceiling_altitude_m` (> 0,
+//! geometric), `max_speed_mps` (> 0); `[sensors.altimeter]` (LIDAR-Lite v3,
+//! 100 Hz): `noise_sigma_m`, `resolution_m`, `max_range_m` (> 0; slant range
+//! height / cos(tilt)).
 
 mod airfoil;
 mod build;
@@ -93,6 +116,7 @@ mod check;
 mod error;
 mod fsw;
 mod raw;
+mod sensors;
 mod spec;
 
 use std::path::Path;

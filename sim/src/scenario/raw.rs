@@ -19,6 +19,8 @@ pub(crate) struct RawScenario {
     pub environment: Option<RawEnvironment>,
     pub fsw: Option<RawFsw>,
     pub faults: Option<RawFaults>,
+    /// `[sensors]` (issue 5: sensors).
+    pub sensors: Option<super::sensors::RawSensors>,
     #[allow(dead_code, reason = "reserved table: only checked to be empty")]
     pub output: Option<RawOutput>,
 }

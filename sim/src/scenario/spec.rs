@@ -31,6 +31,9 @@ pub struct Scenario {
     pub fsw: FswSpec,
     /// `[faults]`: injected faults (none by default).
     pub faults: FaultsSpec,
+    /// `[sensors]`: the sensor models (realistic defaults; see
+    /// [`crate::sensors::params`]).
+    pub sensors: crate::sensors::SensorsSpec,
 }
 
 impl Scenario {

@@ -96,6 +96,12 @@ pub struct LoopConfig {
     pub run_id: String,
     /// `summary.json` `fsw.mode`: `child`, `command`, `external` or `inproc`.
     pub fsw_label: String,
+    // --- sensors (issue 5) ---
+    /// The scenario's `[sensors]` section.
+    pub sensors: crate::sensors::SensorsSpec,
+    /// The scenario seed (keys every sensor's noise stream).
+    pub seed: u64,
+    // --- end sensors ---
 }
 
 impl LoopConfig {
@@ -112,6 +118,8 @@ impl LoopConfig {
             faults: scenario.faults,
             run_id: run_id.into(),
             fsw_label: fsw_label.into(),
+            sensors: scenario.sensors,                             // sensors (issue 5)
+            seed: scenario.seed,                                   // sensors (issue 5)
         }
     }
 }
@@ -224,6 +232,22 @@ fn loop_rates(plant: &Plant, config: &LoopConfig) -> Result<(LoopRates, Steps), 
     Ok((rates, steps))
 }
 
+// --- sensors (issue 5) ---
+/// The sensor suite of `config` on `plant`, one frame every `period_ns`.
+fn build_sensors(
+    plant: &Plant,
+    config: &LoopConfig,
+    period_ns: u64,
+) -> Result<SensorSuite, RunError> {
+    let setup = crate::sensors::SuiteSetup {
+        seed: config.seed,
+        ground_altitude_m: plant.model().ground_altitude_m,
+        frame_period_ns: period_ns,
+    };
+    SensorSuite::new(&config.sensors, setup).map_err(|e| RunError::Config(e.to_string()))
+}
+// --- end sensors ---
+
 /// The running loop: plant, link, outputs and counters.
 struct Loop<'a, L: PlantLink> {
     plant: Plant,
@@ -273,6 +297,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             collective_min_rad: config.fsw.collective_min_rad,
             collective_max_rad: config.fsw.collective_max_rad,
         };
+        let sensors = build_sensors(&plant, config, rates.period_ns)?; // sensors (issue 5)
         let now = Instant::now();
         Ok(Self {
             plant,
@@ -287,7 +312,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             frames,
             stats: RunStats::default(),
             schedule,
-            sensors: SensorSuite::ideal(),
+            sensors,
             commands: CommandState::new(limits, steps.latency),
             connected: false,
             force_deploy: false,
@@ -479,12 +504,8 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             Err(err) => return Ok(Err(err.to_string())),
         };
         let state = self.plant.state();
-        let truth = Truth {
-            state: &state,
-            report: &report,
-            collective_rad: self.plant.collective_rad(),
-            deployed: self.plant.release_time_s().is_some(),
-        };
+        let deployed = self.plant.release_time_s().is_some();
+        let truth = Truth::from_plant(&state, &report, self.plant.collective_rad(), deployed);
         let seq = self.frames.next_sequence();
         let mut frame = self.sensors.frame(seq, k * self.rates.dt_ns, &truth);
         frame.plant_publish_wall_ns = monotonic_now_ns();
