@@ -62,11 +62,20 @@ pub fn saturate(x: f64, range: f64) -> f64 {
 }
 
 /// First-order lag y' = (x - y) / tau, discretised exactly for an input held
-/// constant (at its new value) since the previous update.
+/// (zero-order hold) from one update to the next: an input step fed at t0
+/// shows as 1 - exp(-(t - t0) / tau) at every later update.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FirstOrderLag {
     time_constant_s: f64,
-    state: Option<(u64, f64)>,
+    state: Option<LagState>,
+}
+
+/// The lag's memory: time, held input and output of the last update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LagState {
+    t_ns: u64,
+    input: f64,
+    output: f64,
 }
 
 impl FirstOrderLag {
@@ -79,16 +88,21 @@ impl FirstOrderLag {
         }
     }
 
-    /// Feeds input `x` at sim time `t_ns`; returns the lagged output.
+    /// Feeds input `x` at sim time `t_ns`; returns the lagged output at
+    /// `t_ns` (the previous input acted since the previous update).
     pub fn update(&mut self, t_ns: u64, x: f64) -> f64 {
         let y = match self.state {
-            Some((t0_ns, y0)) if self.time_constant_s > 0.0 => {
-                let dt_s = seconds_between(t0_ns, t_ns);
-                x + (y0 - x) * (-dt_s / self.time_constant_s).exp()
+            Some(s) if self.time_constant_s > 0.0 => {
+                let dt_s = seconds_between(s.t_ns, t_ns);
+                s.input + (s.output - s.input) * (-dt_s / self.time_constant_s).exp()
             }
             _ => x,
         };
-        self.state = Some((t_ns, y));
+        self.state = Some(LagState {
+            t_ns,
+            input: x,
+            output: y,
+        });
         y
     }
 }
@@ -121,7 +135,8 @@ mod tests {
     fn lag_reaches_63_percent_after_one_time_constant() {
         let mut lag = FirstOrderLag::new(0.05);
         assert_eq!(lag.update(0, 0.0), 0.0);
-        let y = lag.update(50_000_000, 1.0);
+        assert_eq!(lag.update(10_000_000, 1.0), 0.0, "the step acts from here on");
+        let y = lag.update(60_000_000, 1.0);
         assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-12, "{y}");
         assert_eq!(FirstOrderLag::new(0.0).update(5, 3.0), 3.0);
     }
