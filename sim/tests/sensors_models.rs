@@ -28,11 +28,7 @@ fn suite(spec: &SensorsSpec, seed: u64) -> SensorSuite {
 }
 
 /// Frames k = 0 .. n at the frame rate, the truth a function of sim time (s).
-fn frames(
-    suite: &mut SensorSuite,
-    n: u64,
-    truth_at: impl Fn(f64) -> Truth,
-) -> Vec<SensorFrame> {
+fn frames(suite: &mut SensorSuite, n: u64, truth_at: impl Fn(f64) -> Truth) -> Vec<SensorFrame> {
     (0..n)
         .map(|k| {
             let t_ns = k * FRAME_NS;
@@ -85,11 +81,20 @@ fn imu_noise_sigma_is_density_times_sqrt_rate_and_the_mean_is_truth_plus_bias() 
     let (m, s) = mean_and_std(&fz);
     // Mean within 4 standard errors, sigma within 4 * sigma / sqrt(2 n).
     let se = 4.0 / (n as f64).sqrt();
-    assert!((m - (-9.80665 + accel_bias[2])).abs() < se * accel_sigma, "{m}");
-    assert!((s / accel_sigma - 1.0).abs() < se / 2f64.sqrt(), "{s} vs {accel_sigma}");
+    assert!(
+        (m - (-9.80665 + accel_bias[2])).abs() < se * accel_sigma,
+        "{m}"
+    );
+    assert!(
+        (s / accel_sigma - 1.0).abs() < se / 2f64.sqrt(),
+        "{s} vs {accel_sigma}"
+    );
     let (m, s) = mean_and_std(&wx);
     assert!((m - gyro_bias[0]).abs() < se * gyro_sigma, "{m}");
-    assert!((s / gyro_sigma - 1.0).abs() < se / 2f64.sqrt(), "{s} vs {gyro_sigma}");
+    assert!(
+        (s / gyro_sigma - 1.0).abs() < se / 2f64.sqrt(),
+        "{s} vs {gyro_sigma}"
+    );
     // The bias is really there: the mean is away from the truth by it.
     assert!(accel_bias[2].abs() > 0.0 && gyro_bias[0].abs() > 0.0);
 }
@@ -142,7 +147,10 @@ fn imu_saturates_at_full_scale_and_quantises_to_its_lsb() {
     assert!((r.specific_force_body_mps2[0] - params.accel_range_mps2).abs() <= lsb / 2.0);
     for x in r.specific_force_body_mps2 {
         let steps = x / lsb;
-        assert!((steps - steps.round()).abs() < 1e-9, "{x} not a multiple of {lsb}");
+        assert!(
+            (steps - steps.round()).abs() < 1e-9,
+            "{x} not a multiple of {lsb}"
+        );
     }
     assert!((r.specific_force_body_mps2[1] - 1.0).abs() <= lsb / 2.0);
 }
@@ -182,7 +190,10 @@ fn removing_a_sensor_does_not_shift_another_sensors_noise() {
         assert_eq!(x.baro_pressure_pa, y.baro_pressure_pa);
         assert_eq!(x.altimeter_range_m, y.altimeter_range_m);
     }
-    assert!(b.iter().all(|f| !f.is_valid(VALID_IMU) && !f.is_valid(VALID_GNSS)));
+    assert!(
+        b.iter()
+            .all(|f| !f.is_valid(VALID_IMU) && !f.is_valid(VALID_GNSS))
+    );
 }
 
 // ---- rates, sample-and-hold --------------------------------------------------
@@ -209,7 +220,9 @@ fn each_sensor_updates_at_its_rate_and_holds_between() {
     };
     let fs = frames(&mut suite(&spec, 0), 100, truth);
     let changes = |f: fn(&SensorFrame) -> f64| -> Vec<usize> {
-        (1..fs.len()).filter(|&k| f(&fs[k]) != f(&fs[k - 1])).collect()
+        (1..fs.len())
+            .filter(|&k| f(&fs[k]) != f(&fs[k - 1]))
+            .collect()
     };
     assert_eq!(changes(|f| f.gnss_position_ned_m[0]), vec![20, 40, 60, 80]);
     assert_eq!(
@@ -219,7 +232,10 @@ fn each_sensor_updates_at_its_rate_and_holds_between() {
     // Held value = the truth at the sample instant.
     assert_eq!(fs[59].gnss_position_ned_m[0], 10.0 * 0.4);
     // Ideal IMU: a new sample every frame.
-    assert!(fs.iter().all(|f| f.is_valid(VALID_IMU | VALID_GNSS | VALID_BARO)));
+    assert!(
+        fs.iter()
+            .all(|f| f.is_valid(VALID_IMU | VALID_GNSS | VALID_BARO))
+    );
 }
 
 // ---- GNSS --------------------------------------------------------------------
@@ -247,13 +263,19 @@ fn gnss_reports_the_position_of_latency_ago_on_a_constant_velocity_truth() {
         // No fix before the first sample that has latency_s of history.
         assert!(!fs[0].is_valid(VALID_GNSS));
         let first = fs.iter().position(|f| f.is_valid(VALID_GNSS)).unwrap();
-        assert_eq!(first, 20, "first 5 Hz sample with history, latency {latency_s}");
+        assert_eq!(
+            first, 20,
+            "first 5 Hz sample with history, latency {latency_s}"
+        );
         for k in [20usize, 45, 100, 299] {
             let t_sample = (k / 20 * 20) as f64 * 0.01;
             let expected = truth(t_sample - latency_s).position_ned_m;
             for i in 0..3 {
                 let got = fs[k].gnss_position_ned_m[i];
-                assert!((got - expected[i]).abs() < 1e-9, "k {k} axis {i}: {got} vs {expected:?}");
+                assert!(
+                    (got - expected[i]).abs() < 1e-9,
+                    "k {k} axis {i}: {got} vs {expected:?}"
+                );
             }
             assert_eq!(fs[k].gnss_velocity_ned_mps, v);
         }
@@ -312,8 +334,14 @@ fn gnss_noise_has_its_sigmas_per_axis() {
         let (m, s) = mean_and_std(&xs);
         let n = xs.len() as f64;
         let truth = rest().position_ned_m[i];
-        assert!((m - truth).abs() < 4.0 * sigma / n.sqrt(), "axis {i} mean {m}");
-        assert!((s / sigma - 1.0).abs() < 4.0 / (2.0 * n).sqrt(), "axis {i} sigma {s}");
+        assert!(
+            (m - truth).abs() < 4.0 * sigma / n.sqrt(),
+            "axis {i} mean {m}"
+        );
+        assert!(
+            (s / sigma - 1.0).abs() < 4.0 / (2.0 * n).sqrt(),
+            "axis {i} sigma {s}"
+        );
     }
 }
 
@@ -332,7 +360,10 @@ fn altimeter_is_valid_only_within_its_range_and_measures_slant_range() {
     let f = s.frame(0, 0, &Truth::at_rest(39.0, 100_000.0));
     assert!(f.is_valid(VALID_ALTIMETER));
     assert_eq!(f.altimeter_range_m, 39.0);
-    assert!(!s.frame(1, FRAME_NS, &Truth::at_rest(41.0, 100_000.0)).is_valid(VALID_ALTIMETER));
+    assert!(
+        !s.frame(1, FRAME_NS, &Truth::at_rest(41.0, 100_000.0))
+            .is_valid(VALID_ALTIMETER)
+    );
     // Tilted 60 deg: slant range = 2 * height; 25 m height -> 50 m: out of range.
     let tilted = |h: f64| Truth {
         body_z_down_cos: 0.5,
@@ -340,13 +371,19 @@ fn altimeter_is_valid_only_within_its_range_and_measures_slant_range() {
     };
     let f = s.frame(2, 2 * FRAME_NS, &tilted(15.0));
     assert!((f.altimeter_range_m - 30.0).abs() < 1e-12);
-    assert!(!s.frame(3, 3 * FRAME_NS, &tilted(25.0)).is_valid(VALID_ALTIMETER));
+    assert!(
+        !s.frame(3, 3 * FRAME_NS, &tilted(25.0))
+            .is_valid(VALID_ALTIMETER)
+    );
     // Boresight above the horizon: never valid.
     let inverted = Truth {
         body_z_down_cos: -1.0,
         ..Truth::at_rest(1.0, 100_000.0)
     };
-    assert!(!s.frame(4, 4 * FRAME_NS, &inverted).is_valid(VALID_ALTIMETER));
+    assert!(
+        !s.frame(4, 4 * FRAME_NS, &inverted)
+            .is_valid(VALID_ALTIMETER)
+    );
 }
 
 #[test]
@@ -355,14 +392,19 @@ fn altimeter_noise_sigma_and_resolution() {
         altimeter: AltimeterParams::default(),
         ..SensorsSpec::ideal()
     };
-    let fs = frames(&mut suite(&spec, 4), 20_000, |_| Truth::at_rest(20.0, 100_000.0));
+    let fs = frames(&mut suite(&spec, 4), 20_000, |_| {
+        Truth::at_rest(20.0, 100_000.0)
+    });
     let xs: Vec<f64> = fs.iter().map(|f| f.altimeter_range_m).collect();
     let (m, s) = mean_and_std(&xs);
     // sigma 0.025 m plus the 1 cm quantisation (variance q^2 / 12).
     let expected = (0.025f64.powi(2) + 0.01f64.powi(2) / 12.0).sqrt();
     assert!((m - 20.0).abs() < 4.0 * expected / 20_000f64.sqrt(), "{m}");
     assert!((s / expected - 1.0).abs() < 0.05, "{s} vs {expected}");
-    assert!(xs.iter().all(|x| ((x / 0.01) - (x / 0.01).round()).abs() < 1e-6));
+    assert!(
+        xs.iter()
+            .all(|x| ((x / 0.01) - (x / 0.01).round()).abs() < 1e-6)
+    );
 }
 
 // ---- tachometer ------------------------------------------------------------------
@@ -398,7 +440,10 @@ fn tach_counts_pulses_quantised_to_two_pi_over_n_window() {
     }
     for w in &readings {
         let steps = w / quantum;
-        assert!((steps - steps.round()).abs() < 1e-6, "{w} not a multiple of {quantum}");
+        assert!(
+            (steps - steps.round()).abs() < 1e-6,
+            "{w} not a multiple of {quantum}"
+        );
         assert!((w - true_speed).abs() < quantum + 1e-9, "{w}");
     }
     // Both neighbouring quanta occur, and the mean approaches the truth.
@@ -453,9 +498,9 @@ fn baro_step_response_has_its_time_constant() {
     let t63_s = crossing as f64 * 0.01 - 1.0;
     assert!((t63_s - tau_s).abs() < 1e-9, "63 % after {t63_s} s");
     // Exponential at every frame: 1 - exp(-(t - 1 s) / tau).
-    for k in 100..300 {
+    for (k, fraction) in fraction.iter().enumerate().skip(100) {
         let expected = 1.0 - (-((k - 100) as f64 * 0.01) / tau_s).exp();
-        assert!((fraction[k] - expected).abs() < 1e-9, "frame {k}");
+        assert!((fraction - expected).abs() < 1e-9, "frame {k}");
     }
 }
 
@@ -474,7 +519,10 @@ fn baro_noise_sigma_and_quantisation() {
     assert!(xs.iter().all(|x| x.fract() == 0.0), "1 Pa steps");
     let (m, s) = mean_and_std(&xs);
     let expected = (25.0f64 + 1.0 / 12.0).sqrt();
-    assert!((m - 100_000.0).abs() < 4.0 * expected / 20_000f64.sqrt(), "{m}");
+    assert!(
+        (m - 100_000.0).abs() < 4.0 * expected / 20_000f64.sqrt(),
+        "{m}"
+    );
     assert!((s / expected - 1.0).abs() < 0.03, "{s}");
 }
 
@@ -488,8 +536,14 @@ fn baro_is_invalid_outside_its_pressure_range() {
         ..SensorsSpec::ideal()
     };
     let mut s = suite(&spec, 0);
-    assert!(!s.frame(0, 0, &Truth::at_rest(35_000.0, 570.0)).is_valid(VALID_BARO));
-    assert!(s.frame(1, FRAME_NS, &Truth::at_rest(100.0, 99_000.0)).is_valid(VALID_BARO));
+    assert!(
+        !s.frame(0, 0, &Truth::at_rest(35_000.0, 570.0))
+            .is_valid(VALID_BARO)
+    );
+    assert!(
+        s.frame(1, FRAME_NS, &Truth::at_rest(100.0, 99_000.0))
+            .is_valid(VALID_BARO)
+    );
 }
 
 // ---- presence ------------------------------------------------------------------------

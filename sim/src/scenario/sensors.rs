@@ -8,9 +8,7 @@ use serde::Deserialize;
 
 use super::check::{Checker, Limits};
 use super::error::ScenarioError;
-use crate::sensors::{
-    AltimeterParams, BaroParams, GnssParams, ImuParams, SensorsSpec, TachParams,
-};
+use crate::sensors::{AltimeterParams, BaroParams, GnssParams, ImuParams, SensorsSpec, TachParams};
 
 /// Highest sensor output rate accepted, Hz.
 const MAX_RATE_HZ: f64 = 10_000.0;
@@ -270,7 +268,12 @@ fn build_baro(raw: RawBaro, ck: &Checker<'_>) -> Result<BaroParams, ScenarioErro
     Ok(BaroParams {
         present: raw.present.unwrap_or(d.present),
         rate_hz: s.rate(raw.rate_hz, d.rate_hz)?,
-        noise_sigma_pa: s.non_negative("noise_sigma_pa", raw.noise_sigma_pa, d.noise_sigma_pa, "Pa")?,
+        noise_sigma_pa: s.non_negative(
+            "noise_sigma_pa",
+            raw.noise_sigma_pa,
+            d.noise_sigma_pa,
+            "Pa",
+        )?,
         bias_sigma_pa: s.non_negative("bias_sigma_pa", raw.bias_sigma_pa, d.bias_sigma_pa, "Pa")?,
         time_constant_s: s.delay("time_constant_s", raw.time_constant_s, d.time_constant_s)?,
         resolution_pa: s.non_negative(

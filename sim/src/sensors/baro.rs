@@ -50,9 +50,10 @@ impl Barometer {
         }
         if self.clock.is_due(t_ns) {
             let noise_pa = self.stream.gaussian(self.params.noise_sigma_pa);
-            self.held = self.lagged_pa.filter(|p| self.in_range(*p)).map(|p_pa| {
-                quantize(p_pa + self.bias_pa + noise_pa, self.params.resolution_pa)
-            });
+            self.held = self
+                .lagged_pa
+                .filter(|p| self.in_range(*p))
+                .map(|p_pa| quantize(p_pa + self.bias_pa + noise_pa, self.params.resolution_pa));
         }
         self.held
     }

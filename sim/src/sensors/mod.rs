@@ -189,12 +189,18 @@ fn check_spec(spec: &SensorsSpec) -> Result<(), SensorError> {
     rate("altimeter.rate_hz", spec.altimeter.rate_hz)?;
     let (i, b, g, a) = (&spec.imu, &spec.baro, &spec.gnss, &spec.altimeter);
     let non_negative = [
-        ("imu.accel_noise_density", i.accel_noise_density_mps2_per_sqrt_hz),
+        (
+            "imu.accel_noise_density",
+            i.accel_noise_density_mps2_per_sqrt_hz,
+        ),
         ("imu.accel_bias_sigma", i.accel_bias_sigma_mps2),
         ("imu.accel_bias_walk", i.accel_bias_walk_mps2_per_sqrt_s),
         ("imu.accel_range", i.accel_range_mps2),
         ("imu.accel_resolution", i.accel_resolution_mps2),
-        ("imu.gyro_noise_density", i.gyro_noise_density_radps_per_sqrt_hz),
+        (
+            "imu.gyro_noise_density",
+            i.gyro_noise_density_radps_per_sqrt_hz,
+        ),
         ("imu.gyro_bias_sigma", i.gyro_bias_sigma_radps),
         ("imu.gyro_bias_walk", i.gyro_bias_walk_radps_per_sqrt_s),
         ("imu.gyro_range", i.gyro_range_radps),

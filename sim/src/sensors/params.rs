@@ -6,8 +6,9 @@
 /// Standard gravity, m/s^2 (for datasheet figures given in g).
 const G0_MPS2: f64 = 9.80665;
 
-/// Every sensor's parameters (the scenario's `[sensors]` table).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Every sensor's parameters (the scenario's `[sensors]` table; `Default`:
+/// every sensor present with its hardware defaults).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SensorsSpec {
     /// `[sensors] ideal`: true when every imperfection was switched off
     /// ([`SensorsSpec::idealized`]); presence and envelopes still apply.
@@ -22,19 +23,6 @@ pub struct SensorsSpec {
     pub gnss: GnssParams,
     /// `[sensors.altimeter]`.
     pub altimeter: AltimeterParams,
-}
-
-impl Default for SensorsSpec {
-    fn default() -> Self {
-        Self {
-            ideal: false,
-            imu: ImuParams::default(),
-            baro: BaroParams::default(),
-            tach: TachParams::default(),
-            gnss: GnssParams::default(),
-            altimeter: AltimeterParams::default(),
-        }
-    }
 }
 
 impl SensorsSpec {

@@ -58,7 +58,11 @@ pub fn quantize(x: f64, step_size: f64) -> f64 {
 /// `x` limited to `-range ..= range` (a sensor's full-scale saturation; a
 /// non-positive range means no limit).
 pub fn saturate(x: f64, range: f64) -> f64 {
-    if range > 0.0 { x.clamp(-range, range) } else { x }
+    if range > 0.0 {
+        x.clamp(-range, range)
+    } else {
+        x
+    }
 }
 
 /// First-order lag y' = (x - y) / tau, discretised exactly for an input held
@@ -135,7 +139,11 @@ mod tests {
     fn lag_reaches_63_percent_after_one_time_constant() {
         let mut lag = FirstOrderLag::new(0.05);
         assert_eq!(lag.update(0, 0.0), 0.0);
-        assert_eq!(lag.update(10_000_000, 1.0), 0.0, "the step acts from here on");
+        assert_eq!(
+            lag.update(10_000_000, 1.0),
+            0.0,
+            "the step acts from here on"
+        );
         let y = lag.update(60_000_000, 1.0);
         assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-12, "{y}");
         assert_eq!(FirstOrderLag::new(0.0).update(5, 3.0), 3.0);

@@ -40,8 +40,7 @@ impl RotorTachometer {
 
     /// Speed quantum of a window of `window_s`, rad/s (`None`: no counting).
     pub fn quantum_radps(&self, window_s: f64) -> Option<f64> {
-        self.pulses_per_rev
-            .map(|n| TAU / (f64::from(n) * window_s))
+        self.pulses_per_rev.map(|n| TAU / (f64::from(n) * window_s))
     }
 
     /// The newest speed sample at sim time `t_ns`, rad/s (`None`: absent,

@@ -118,8 +118,8 @@ impl LoopConfig {
             faults: scenario.faults,
             run_id: run_id.into(),
             fsw_label: fsw_label.into(),
-            sensors: scenario.sensors,                             // sensors (issue 5)
-            seed: scenario.seed,                                   // sensors (issue 5)
+            sensors: scenario.sensors, // sensors (issue 5)
+            seed: scenario.seed,       // sensors (issue 5)
         }
     }
 }
