@@ -84,6 +84,7 @@ pub(crate) fn build_scenario(
     let faults = super::fsw::build_faults(raw.faults, ck)?;
     // [actuators] (issue 5, actuators)
     let actuators = super::actuators::build_actuators(raw.actuators, &fsw, rotor.as_ref(), ck)?;
+    let sensors = super::sensors::build_sensors(raw.sensors, ck)?;
     Ok(Scenario {
         name: raw.name.unwrap_or_else(|| file_stem(file)),
         description: raw.description.unwrap_or_default(),
@@ -98,6 +99,7 @@ pub(crate) fn build_scenario(
         fsw,
         faults,
         actuators,
+        sensors,
     })
 }
 

@@ -21,6 +21,8 @@ pub(crate) struct RawScenario {
     pub faults: Option<RawFaults>,
     // [actuators] (issue 5, actuators)
     pub actuators: Option<super::actuators::RawActuators>,
+    /// `[sensors]` (issue 5: sensors).
+    pub sensors: Option<super::sensors::RawSensors>,
     #[allow(dead_code, reason = "reserved table: only checked to be empty")]
     pub output: Option<RawOutput>,
 }

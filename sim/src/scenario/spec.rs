@@ -34,6 +34,9 @@ pub struct Scenario {
     /// `[actuators]`: the closed loop's deploy latch and collective servo
     /// (defaults when absent; unused by the open-loop run).
     pub actuators: super::actuators::ActuatorsSpec,
+    /// `[sensors]`: the sensor models (realistic defaults; see
+    /// [`crate::sensors::params`]).
+    pub sensors: crate::sensors::SensorsSpec,
 }
 
 impl Scenario {
