@@ -127,10 +127,11 @@ impl Plant {
 
     /// Fires the deploy latch at the current step (closed loop); returns the
     /// current time, s, when it fired now (None: fired before, already
-    /// released, or open loop). The release follows the latch delay; nothing
+    /// released, no rotor to release, or open loop). The release follows the latch delay; nothing
     /// undoes it.
     pub fn command_deploy(&mut self) -> Option<f64> {
-        if self.release_s.is_some() {
+        // A vehicle without a rotor has nothing to release: the request is ignored.
+        if self.release_s.is_some() || self.model.rotor.is_none() {
             return None;
         }
         let step = self.step;
