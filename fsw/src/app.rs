@@ -269,7 +269,7 @@ fn answer_handshake<L: FswLink>(
         return Err(mismatch.into());
     }
     let params = FswParameters::from_handshake(plant)?;
-    let computer = FlightComputer::new(&params)?;
+    let computer = FlightComputer::new(&params, plant.fsw_period_ns as f64 * 1e-9)?;
     params.write_to(&mut ours);
     link.send_handshake(&ours)?;
     Ok((params, computer, ours))

@@ -1,65 +1,49 @@
-//! Height above ground and vertical speed from the barometer: an alpha-beta
-//! filter on the barometric height (IMU not used yet).
+//! Height above ground, vertical speed and dynamic pressure: a third-order
+//! complementary filter (as ArduPilot's legacy `AP_InertialNav`) on the IMU
+//! vertical acceleration, corrected by a height measurement.
 //!
-//! Per frame, with `dt` the sim-time step since the previous frame (s):
-//! predict `h += v dt`; with a valid barometric height `z`, correct
-//! `r = z - h`, `h += alpha r`, `v += beta r / dt`. Without a valid reading the
-//! estimate coasts on the prediction. The filter starts at the first valid
-//! reading (`h = z`, `v = 0`). A sim time that does not advance skips the
-//! prediction and the speed correction; one that goes backwards (a new plant
-//! run) restarts the filter. The default gains follow Benedict-Bordner
-//! (`beta = alpha^2 / (2 - alpha)`), which tracks a constant descent rate
-//! without lag in steady state.
+//! - Acceleration: the IMU specific force `f` (body FRD) is rotated to NED
+//!   assuming a near-level vehicle (body z close to down: `f_down ~ f_z`; a
+//!   tilt `t` makes the error `f (1 - cos t)`, 1.5 % at 10 deg, which the bias
+//!   state absorbs when it is steady). Upward acceleration `a = -(f_z + g0)`.
+//! - Measurement `z`: the barometric height (US76 inverted, [`BaroAltimeter`]),
+//!   blended with the altimeter range near the ground: weight `w = 0` above
+//!   [`ALTIMETER_BLEND_TOP_M`], 1 below [`ALTIMETER_BLEND_FULL_M`], linear in
+//!   between; the altimeter alone when the barometer is invalid.
+//! - Filter, per frame of `dt` s, time constant `tau`: `r = z - h`;
+//!   `b += r dt / tau^3`, `v += 3 r dt / tau^2`, `h += 3 r dt / tau`; then
+//!   `h += v dt + (a + b) dt^2 / 2`, `v += (a + b) dt`. Without a measurement the
+//!   filter coasts on the IMU; without the IMU on the bias state only.
+//! - Start: the vertical speed is integrated from the first frame (released at
+//!   rest at t = 0: `v = 0`); the height starts at the first measurement.
+//! - Dynamic pressure `rho V^2 / 2` with `V^2 = v^2 + v_h^2` (`v_h`: last valid
+//!   GNSS horizontal speed, 0 without GNSS; wind unknown) and `rho` the US76
+//!   density at the last valid pressure, or at the estimated height when the
+//!   barometer never was valid.
 
-use crate::baro::{BaroAltimeter, BaroError};
+use crate::baro::{BaroAltimeter, BaroError, G0_MPS2, Us76};
 
-/// Gain `alpha` of [`EstimatorGains::default`] (position correction, dimensionless).
-pub const DEFAULT_ALPHA: f64 = 0.25;
+/// Above this altimeter range the altimeter has no weight in the height measurement, m.
+pub const ALTIMETER_BLEND_TOP_M: f64 = 35.0;
+/// Below this altimeter range the altimeter alone is the height measurement, m.
+pub const ALTIMETER_BLEND_FULL_M: f64 = 15.0;
+/// Largest plausible frame-to-frame step of the sim time, s: a longer gap (or
+/// a backwards step) restarts the filter.
+pub const MAX_FRAME_GAP_S: f64 = 1.0;
 
-/// Gains of the alpha-beta filter, dimensionless.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EstimatorGains {
-    /// Position correction gain, in (0, 1].
-    pub alpha: f64,
-    /// Speed correction gain, in (0, 4 - 2 alpha) (stability of the filter).
-    pub beta: f64,
-}
-
-impl Default for EstimatorGains {
-    fn default() -> Self {
-        Self {
-            alpha: DEFAULT_ALPHA,
-            beta: DEFAULT_ALPHA * DEFAULT_ALPHA / (2.0 - DEFAULT_ALPHA),
-        }
-    }
-}
-
-/// Gains that would make the filter unstable or meaningless.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error(
-    "alpha-beta gains alpha {alpha}, beta {beta} are outside 0 < alpha <= 1, 0 < beta < 4 - 2 alpha"
-)]
-pub struct GainsError {
-    /// The rejected alpha.
-    pub alpha: f64,
-    /// The rejected beta.
-    pub beta: f64,
-}
-
-impl EstimatorGains {
-    /// Checks the stability region of the filter.
-    pub fn validate(self) -> Result<Self, GainsError> {
-        let alpha_ok = self.alpha > 0.0 && self.alpha <= 1.0;
-        let beta_ok = self.beta > 0.0 && self.beta < 4.0 - 2.0 * self.alpha;
-        if alpha_ok && beta_ok {
-            Ok(self)
-        } else {
-            Err(GainsError {
-                alpha: self.alpha,
-                beta: self.beta,
-            })
-        }
-    }
+/// The readings of one frame the estimator uses (`None`: invalid this frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EstimatorInput {
+    /// Sim time of the frame, ns.
+    pub sim_time_ns: u64,
+    /// Static pressure, Pa.
+    pub baro_pressure_pa: Option<f64>,
+    /// IMU specific force along body z (FRD, down positive), m/s^2.
+    pub imu_specific_force_z_mps2: Option<f64>,
+    /// Altimeter range to the ground, m.
+    pub altimeter_range_m: Option<f64>,
+    /// GNSS horizontal speed (north, east), m/s.
+    pub gnss_velocity_ne_mps: Option<[f64; 2]>,
 }
 
 /// The estimate after one frame.
@@ -67,56 +51,93 @@ impl EstimatorGains {
 pub struct Estimate {
     /// Sim time of the frame, ns.
     pub sim_time_ns: u64,
-    /// Filtered height above the landing site, m (0 until the first valid reading).
+    /// Filtered height above the landing site, m (0 until initialized).
     pub height_above_ground_m: f64,
     /// Filtered vertical speed, positive up, m/s.
     pub vertical_speed_up_mps: f64,
-    /// Vertical dynamic pressure `rho v^2 / 2`, Pa, with the standard density at
-    /// the last valid pressure and the vertical speed only (no airspeed sensor
-    /// yet, so it is a lower bound of the true dynamic pressure); 0 until initialized.
-    pub vertical_dynamic_pressure_pa: f64,
-    /// The frame's own barometric height above ground, m, when the reading was valid.
+    /// Dynamic pressure estimate `rho V^2 / 2`, Pa (0 until a density is known).
+    pub dynamic_pressure_pa: f64,
+    /// The frame's barometric height above ground, m, when the reading was valid.
+    pub baro_height_m: Option<f64>,
+    /// The frame's blended height measurement, m, when there was one.
     pub measured_height_m: Option<f64>,
-    /// True once the filter has had a valid reading (the estimate means something).
+    /// Weight of the altimeter in [`Estimate::measured_height_m`] (0..=1).
+    pub altimeter_weight: f64,
+    /// Estimated vertical acceleration bias correction, m/s^2.
+    pub accel_bias_mps2: f64,
+    /// True once the height has had a measurement (the height means something).
     pub initialized: bool,
 }
 
 impl Estimate {
     /// True when this frame carried a valid barometric reading and the filter is
-    /// initialized: the sequencer may trust the height.
+    /// initialized: the sequencer may trust the height for the deploy decision.
     pub fn baro_valid(&self) -> bool {
-        self.initialized && self.measured_height_m.is_some()
+        self.initialized && self.baro_height_m.is_some()
     }
+
+    /// Estimated time to impact `h / v_down`, s; `None` when not descending.
+    pub fn time_to_impact_s(&self) -> Option<f64> {
+        let descent_mps = -self.vertical_speed_up_mps;
+        (self.initialized && descent_mps > 0.1)
+            .then(|| self.height_above_ground_m.max(0.0) / descent_mps)
+    }
+}
+
+/// A time constant that makes no filter.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("estimator time constant {tau_s} s must be finite and above 2 frame periods ({min_s} s)")]
+pub struct TimeConstantError {
+    /// The rejected time constant, s.
+    pub tau_s: f64,
+    /// Smallest accepted, s.
+    pub min_s: f64,
 }
 
 /// Filter state between frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct FilterState {
     sim_time_ns: u64,
-    height_m: f64,
+    height_m: Option<f64>,
     speed_up_mps: f64,
+    bias_mps2: f64,
 }
 
-/// The barometric height estimator.
+/// The height / vertical speed estimator.
 #[derive(Debug, Clone)]
 pub struct Estimator {
     altimeter: BaroAltimeter,
-    gains: EstimatorGains,
+    atmosphere: Us76,
+    tau_s: f64,
     state: Option<FilterState>,
     last_baro_error: Option<BaroError>,
-    /// Standard density at the last valid pressure, kg/m^3.
-    density_kgpm3: f64,
+    /// US76 density at the last valid pressure, kg/m^3.
+    baro_density_kgpm3: Option<f64>,
+    /// Last valid GNSS horizontal speed, m/s.
+    horizontal_speed_mps: f64,
 }
 
 impl Estimator {
-    /// An estimator over `altimeter` with validated `gains`.
-    pub fn new(altimeter: BaroAltimeter, gains: EstimatorGains) -> Result<Self, GainsError> {
+    /// An estimator over `altimeter` with time constant `tau_s` for frames of
+    /// `period_s` (tau must exceed two periods: the correction gain `3 dt / tau`
+    /// stays below 1.5).
+    pub fn new(
+        altimeter: BaroAltimeter,
+        tau_s: f64,
+        period_s: f64,
+    ) -> Result<Self, TimeConstantError> {
+        let min_s = 2.0 * period_s;
+        if !(tau_s.is_finite() && tau_s > min_s) {
+            return Err(TimeConstantError { tau_s, min_s });
+        }
         Ok(Self {
             altimeter,
-            gains: gains.validate()?,
+            atmosphere: Us76::new(),
+            tau_s,
             state: None,
             last_baro_error: None,
-            density_kgpm3: 0.0,
+            baro_density_kgpm3: None,
+            horizontal_speed_mps: 0.0,
         })
     }
 
@@ -125,36 +146,43 @@ impl Estimator {
         self.last_baro_error
     }
 
-    /// Updates with one frame: sim time (ns) and the barometric pressure (Pa)
-    /// when the sensor flags it valid.
-    pub fn update(&mut self, sim_time_ns: u64, baro_pressure_pa: Option<f64>) -> Estimate {
-        let measured_height_m = baro_pressure_pa.and_then(|p_pa| self.measure_height_m(p_pa));
-        let state = match (self.state, measured_height_m) {
-            (Some(previous), _) if sim_time_ns >= previous.sim_time_ns => {
-                Some(self.advance(previous, sim_time_ns, measured_height_m))
-            }
-            (_, Some(height_m)) => Some(FilterState {
-                sim_time_ns,
-                height_m,
-                speed_up_mps: 0.0,
-            }),
-            (_, None) => None,
-        };
-        self.state = state;
-        let speed_up_mps = state.map_or(0.0, |s| s.speed_up_mps);
+    /// Updates with one frame.
+    pub fn update(&mut self, input: &EstimatorInput) -> Estimate {
+        let baro_height_m = input
+            .baro_pressure_pa
+            .and_then(|p_pa| self.measure_baro_height_m(p_pa));
+        let altimeter_m = input
+            .altimeter_range_m
+            .filter(|r| r.is_finite() && *r >= 0.0);
+        let (measured_height_m, altimeter_weight) = blend_height_m(baro_height_m, altimeter_m);
+        if let Some([n, e]) = input.gnss_velocity_ne_mps
+            && n.is_finite()
+            && e.is_finite()
+        {
+            self.horizontal_speed_mps = n.hypot(e);
+        }
+        let accel_up_mps2 = input
+            .imu_specific_force_z_mps2
+            .filter(|f| f.is_finite())
+            .map(|f_z| -(f_z + G0_MPS2));
+        let state = self.advance(input.sim_time_ns, measured_height_m, accel_up_mps2);
+        self.state = Some(state);
         Estimate {
-            sim_time_ns,
-            height_above_ground_m: state.map_or(0.0, |s| s.height_m),
-            vertical_speed_up_mps: speed_up_mps,
-            vertical_dynamic_pressure_pa: 0.5 * self.density_kgpm3 * speed_up_mps * speed_up_mps,
+            sim_time_ns: input.sim_time_ns,
+            height_above_ground_m: state.height_m.unwrap_or(0.0),
+            vertical_speed_up_mps: state.speed_up_mps,
+            dynamic_pressure_pa: self.dynamic_pressure_pa(&state),
+            baro_height_m,
             measured_height_m,
-            initialized: state.is_some(),
+            altimeter_weight,
+            accel_bias_mps2: state.bias_mps2,
+            initialized: state.height_m.is_some(),
         }
     }
 
     /// Barometric height above ground, m; `None` (and the error kept) when the
-    /// altimeter rejects the pressure.
-    fn measure_height_m(&mut self, pressure_pa: f64) -> Option<f64> {
+    /// altimeter model rejects the pressure.
+    fn measure_baro_height_m(&mut self, pressure_pa: f64) -> Option<f64> {
         let measured = self
             .altimeter
             .height_above_ground_m(pressure_pa)
@@ -162,7 +190,7 @@ impl Estimator {
         match measured {
             Ok((height_m, density_kgpm3)) => {
                 self.last_baro_error = None;
-                self.density_kgpm3 = density_kgpm3;
+                self.baro_density_kgpm3 = Some(density_kgpm3);
                 Some(height_m)
             }
             Err(e) => {
@@ -172,35 +200,80 @@ impl Estimator {
         }
     }
 
-    /// One predict / correct step from `previous` to `sim_time_ns` (not earlier).
+    /// The state at `sim_time_ns` from the previous one (or a fresh start).
     fn advance(
         &self,
-        previous: FilterState,
         sim_time_ns: u64,
-        measured_height_m: Option<f64>,
+        measured_m: Option<f64>,
+        accel_up_mps2: Option<f64>,
     ) -> FilterState {
-        let dt_s = (sim_time_ns - previous.sim_time_ns) as f64 * 1e-9;
-        let mut height_m = previous.height_m + previous.speed_up_mps * dt_s;
-        let mut speed_up_mps = previous.speed_up_mps;
-        if let Some(z_m) = measured_height_m {
-            let residual_m = z_m - height_m;
-            height_m += self.gains.alpha * residual_m;
-            if dt_s > 0.0 {
-                speed_up_mps += self.gains.beta * residual_m / dt_s;
-            }
-        }
-        FilterState {
+        let fresh = FilterState {
             sim_time_ns,
-            height_m,
-            speed_up_mps,
+            height_m: measured_m,
+            speed_up_mps: 0.0,
+            bias_mps2: 0.0,
+        };
+        let Some(previous) = self.state else {
+            return fresh;
+        };
+        if sim_time_ns < previous.sim_time_ns {
+            return fresh;
         }
+        let dt_s = (sim_time_ns - previous.sim_time_ns) as f64 * 1e-9;
+        if dt_s > MAX_FRAME_GAP_S {
+            return fresh;
+        }
+        let mut next = previous;
+        next.sim_time_ns = sim_time_ns;
+        match (next.height_m, measured_m) {
+            (Some(h_m), Some(z_m)) => {
+                let r_m = z_m - h_m;
+                let tau = self.tau_s;
+                next.bias_mps2 += r_m * dt_s / (tau * tau * tau);
+                next.speed_up_mps += 3.0 * r_m * dt_s / (tau * tau);
+                next.height_m = Some(h_m + 3.0 * r_m * dt_s / tau);
+            }
+            (None, Some(z_m)) => next.height_m = Some(z_m),
+            _ => {}
+        }
+        let a_mps2 = accel_up_mps2.unwrap_or(0.0) + next.bias_mps2;
+        next.height_m = next
+            .height_m
+            .map(|h| h + next.speed_up_mps * dt_s + 0.5 * a_mps2 * dt_s * dt_s);
+        next.speed_up_mps += a_mps2 * dt_s;
+        next
+    }
+
+    /// `rho V^2 / 2`, Pa (0 without a density).
+    fn dynamic_pressure_pa(&self, state: &FilterState) -> f64 {
+        let density = self.baro_density_kgpm3.or_else(|| {
+            let height_m = state.height_m?;
+            let altitude_m = self.altimeter.ground_altitude_m() + height_m;
+            let p_pa = self.atmosphere.pressure_pa(altitude_m).ok()?;
+            self.atmosphere.density_at_pressure_kgpm3(p_pa).ok()
+        });
+        let v2 = state.speed_up_mps.powi(2) + self.horizontal_speed_mps.powi(2);
+        density.map_or(0.0, |rho| 0.5 * rho * v2)
+    }
+}
+
+/// The height measurement of one frame and the altimeter's weight in it.
+fn blend_height_m(baro_m: Option<f64>, altimeter_m: Option<f64>) -> (Option<f64>, f64) {
+    match (baro_m, altimeter_m) {
+        (Some(b), Some(a)) => {
+            let span = ALTIMETER_BLEND_TOP_M - ALTIMETER_BLEND_FULL_M;
+            let w = ((ALTIMETER_BLEND_TOP_M - a) / span).clamp(0.0, 1.0);
+            (Some(w * a + (1.0 - w) * b), w)
+        }
+        (Some(b), None) => (Some(b), 0.0),
+        (None, Some(a)) => (Some(a), 1.0),
+        (None, None) => (None, 0.0),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::baro::Us76;
 
     const PERIOD_NS: u64 = 10_000_000;
 
@@ -208,52 +281,74 @@ mod tests {
         let atmosphere = Us76::new();
         let ground_pa = atmosphere.pressure_pa(0.0).unwrap();
         let altimeter = BaroAltimeter::new(ground_pa).unwrap();
-        (
-            Estimator::new(altimeter, EstimatorGains::default()).unwrap(),
-            atmosphere,
-        )
+        (Estimator::new(altimeter, 1.5, 0.01).unwrap(), atmosphere)
+    }
+
+    fn frame(k: u64, p_pa: Option<f64>, f_z: Option<f64>) -> EstimatorInput {
+        EstimatorInput {
+            sim_time_ns: k * PERIOD_NS,
+            baro_pressure_pa: p_pa,
+            imu_specific_force_z_mps2: f_z,
+            ..EstimatorInput::default()
+        }
     }
 
     #[test]
-    fn tracks_a_constant_descent_without_lag() {
+    fn tracks_a_constant_descent() {
         let (mut est, atmosphere) = estimator();
         let mut last = None;
-        for k in 0..1_000u64 {
+        for k in 0..3_000u64 {
             let h_m = 3_000.0 - 40.0 * (k as f64 * 0.01);
             let p_pa = atmosphere.pressure_pa(h_m).unwrap();
-            last = Some(est.update(k * PERIOD_NS, Some(p_pa)));
+            last = Some(est.update(&frame(k, Some(p_pa), Some(-G0_MPS2))));
         }
         let e = last.unwrap();
-        let truth_m = 3_000.0 - 40.0 * 9.99;
+        let truth_m = 3_000.0 - 40.0 * 29.99;
         assert!(e.baro_valid());
-        assert!((e.height_above_ground_m - truth_m).abs() < 1e-3, "{e:?}");
-        assert!((e.vertical_speed_up_mps + 40.0).abs() < 1e-3, "{e:?}");
-        // rho at ~2600 m is about 0.95 kg/m^3: q = rho 40^2 / 2 ~ 760 Pa.
-        assert!(
-            (700.0..820.0).contains(&e.vertical_dynamic_pressure_pa),
-            "{e:?}"
-        );
+        assert!((e.height_above_ground_m - truth_m).abs() < 0.05, "{e:?}");
+        assert!((e.vertical_speed_up_mps + 40.0).abs() < 0.05, "{e:?}");
+        // rho at ~1800 m is about 1.03 kg/m^3: q = rho 40^2 / 2 ~ 820 Pa.
+        assert!((780.0..860.0).contains(&e.dynamic_pressure_pa), "{e:?}");
+        assert!(e.time_to_impact_s().unwrap() > 40.0);
     }
 
     #[test]
-    fn starts_at_first_valid_reading_and_coasts_without_one() {
+    fn starts_at_the_first_measurement_and_coasts_on_the_imu() {
         let (mut est, atmosphere) = estimator();
-        let e0 = est.update(0, None);
+        let e0 = est.update(&frame(0, None, Some(0.0)));
         assert!(!e0.initialized && !e0.baro_valid());
-        assert_eq!(e0.height_above_ground_m, 0.0);
+        assert_eq!(e0.time_to_impact_s(), None);
         let p_pa = atmosphere.pressure_pa(800.0).unwrap();
-        let e1 = est.update(PERIOD_NS, Some(p_pa));
+        let e1 = est.update(&frame(1, Some(p_pa), Some(0.0)));
         assert!(e1.baro_valid());
-        assert!((e1.height_above_ground_m - 800.0).abs() < 1e-6);
-        let e2 = est.update(2 * PERIOD_NS, None);
+        // Free fall during one frame before the measurement: v = -g dt.
+        assert!((e1.vertical_speed_up_mps + 2.0 * G0_MPS2 * 0.01).abs() < 0.05, "{e1:?}");
+        let e2 = est.update(&frame(2, None, Some(-G0_MPS2)));
         assert!(e2.initialized && !e2.baro_valid());
-        assert_eq!(e2.height_above_ground_m, e1.height_above_ground_m);
+        assert!(e2.height_above_ground_m < e1.height_above_ground_m);
+    }
+
+    #[test]
+    fn the_altimeter_takes_over_near_the_ground() {
+        let (mut est, atmosphere) = estimator();
+        let p_pa = atmosphere.pressure_pa(12.0).unwrap();
+        let mut input = frame(0, Some(p_pa), Some(-G0_MPS2));
+        input.altimeter_range_m = Some(10.0);
+        let e = est.update(&input);
+        assert_eq!(e.altimeter_weight, 1.0);
+        assert!((e.measured_height_m.unwrap() - 10.0).abs() < 1e-9);
+        input.altimeter_range_m = Some(25.0);
+        let e = est.update(&input);
+        assert!((e.altimeter_weight - 0.5).abs() < 1e-12);
+        assert!((e.measured_height_m.unwrap() - 18.5).abs() < 0.01, "{e:?}");
+        input.baro_pressure_pa = None;
+        assert_eq!(est.update(&input).measured_height_m, Some(25.0));
     }
 
     #[test]
     fn rejected_pressure_is_not_valid_and_keeps_its_error() {
         let (mut est, _) = estimator();
-        let e = est.update(0, Some(f64::NAN));
+        let e = est.update(&frame(0, Some(f64::NAN), Some(f64::NAN)));
         assert!(!e.baro_valid());
         assert!(matches!(
             est.last_baro_error(),
@@ -263,30 +358,21 @@ mod tests {
     }
 
     #[test]
-    fn repeated_sim_time_does_not_divide_by_zero() {
+    fn a_backwards_sim_time_restarts_the_filter() {
         let (mut est, atmosphere) = estimator();
-        est.update(PERIOD_NS, Some(atmosphere.pressure_pa(500.0).unwrap()));
-        let e = est.update(PERIOD_NS, Some(atmosphere.pressure_pa(490.0).unwrap()));
+        est.update(&frame(5, Some(atmosphere.pressure_pa(500.0).unwrap()), None));
+        let e = est.update(&frame(5, Some(atmosphere.pressure_pa(490.0).unwrap()), None));
         assert!(e.vertical_speed_up_mps.is_finite());
-        assert_eq!(e.vertical_speed_up_mps, 0.0);
-        let back = est.update(0, Some(atmosphere.pressure_pa(1_000.0).unwrap()));
-        assert!(
-            (back.height_above_ground_m - 1_000.0).abs() < 1e-6,
-            "restart"
-        );
+        let back = est.update(&frame(0, Some(atmosphere.pressure_pa(1_000.0).unwrap()), None));
+        assert!((back.height_above_ground_m - 1_000.0).abs() < 1e-6);
+        assert_eq!(back.vertical_speed_up_mps, 0.0);
     }
 
     #[test]
-    fn unstable_gains_are_rejected() {
-        for (alpha, beta) in [
-            (0.0, 0.1),
-            (1.5, 0.1),
-            (0.5, 0.0),
-            (0.5, 3.0),
-            (f64::NAN, 0.1),
-        ] {
-            assert!(EstimatorGains { alpha, beta }.validate().is_err());
+    fn bad_time_constants_are_rejected() {
+        let altimeter = BaroAltimeter::new(101_325.0).unwrap();
+        for tau in [0.0, 0.015, f64::NAN, f64::INFINITY] {
+            assert!(Estimator::new(altimeter.clone(), tau, 0.01).is_err(), "{tau}");
         }
-        assert!(EstimatorGains::default().validate().is_ok());
     }
 }

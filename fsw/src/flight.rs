@@ -1,25 +1,32 @@
 //! One FSW cycle, independent of any transport: sensor frame in, telemetry and
 //! command out (estimate -> sequence -> control).
 //!
-//! [`FswTelemetry::spare`] carries, in this FSW: `[0]` the frame's own
-//! barometric height above ground, m (0 when invalid); `[1]` 1 when the frame's
-//! barometer was valid and used, else 0; `[2]` 1 once the estimator is
-//! initialized, else 0; `[3]` unused (0).
+//! [`FswTelemetry::spare`] carries, in this FSW: `[0]` the frame's blended
+//! height measurement (baro / altimeter), m (0 when none); `[1]` the estimated
+//! time to impact, s (0 when not descending); `[2]` the estimator's vertical
+//! acceleration bias correction, m/s^2; `[3]` the altimeter's weight in the
+//! height measurement (0..=1). `mode_reason` is the reason code of the current
+//! mode (kept while the mode lasts).
 
 use crate::baro::{BaroAltimeter, BaroError};
 use crate::control::Controller;
-use crate::estimator::{Estimator, EstimatorGains, GainsError};
-use crate::params::FswParameters;
+use crate::estimator::{Estimator, EstimatorInput, TimeConstantError};
+use crate::params::{FswParameters, ParameterError};
 use crate::sequencer::{Mode, Sequencer, SequencerConfig, SequencerInput, Transition};
-use fsw_interface::messages::{DEPLOY_SWITCH_DEPLOYED, VALID_BARO, VALID_DEPLOY_SWITCH};
+use fsw_interface::messages::{
+    DEPLOY_SWITCH_DEPLOYED, VALID_ALTIMETER, VALID_BARO, VALID_DEPLOY_SWITCH, VALID_GNSS,
+    VALID_IMU, VALID_ROTOR_SPEED,
+};
 use fsw_interface::{ActuatorCommand, FswTelemetry, SensorFrame};
 
-/// Index in [`FswTelemetry::spare`] of the frame's barometric height above ground, m.
+/// Index in [`FswTelemetry::spare`] of the frame's blended height measurement, m.
 pub const SPARE_MEASURED_HEIGHT_M: usize = 0;
-/// Index in [`FswTelemetry::spare`] of the barometer-used flag (1 or 0).
-pub const SPARE_BARO_VALID: usize = 1;
-/// Index in [`FswTelemetry::spare`] of the estimator-initialized flag (1 or 0).
-pub const SPARE_ESTIMATOR_INITIALIZED: usize = 2;
+/// Index in [`FswTelemetry::spare`] of the estimated time to impact, s (0: not descending).
+pub const SPARE_TIME_TO_IMPACT_S: usize = 1;
+/// Index in [`FswTelemetry::spare`] of the vertical acceleration bias correction, m/s^2.
+pub const SPARE_ACCEL_BIAS_MPS2: usize = 2;
+/// Index in [`FswTelemetry::spare`] of the altimeter weight (0..=1).
+pub const SPARE_ALTIMETER_WEIGHT: usize = 3;
 
 /// Why the flight computer cannot be built from the adopted parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,9 +34,12 @@ pub enum FlightSetupError {
     /// `ground_pressure_pa` is outside the barometric model.
     #[error("handshake parameter ground_pressure_pa: {0}")]
     GroundPressure(#[from] BaroError),
-    /// The estimator gains are unstable.
+    /// The estimator time constant is unusable.
     #[error(transparent)]
-    Gains(#[from] GainsError),
+    TimeConstant(#[from] TimeConstantError),
+    /// A tuning slot is unusable.
+    #[error(transparent)]
+    Tuning(#[from] ParameterError),
 }
 
 /// The outputs of one cycle. The command's wall-clock stamps are left at 0 for
@@ -53,13 +63,14 @@ pub struct FlightComputer {
 }
 
 impl FlightComputer {
-    /// The flight computer for validated `params`, with the default estimator gains.
-    pub fn new(params: &FswParameters) -> Result<Self, FlightSetupError> {
+    /// The flight computer for validated `params` (frames every `period_s`).
+    pub fn new(params: &FswParameters, period_s: f64) -> Result<Self, FlightSetupError> {
+        let tuning = params.tuning()?;
         let altimeter = BaroAltimeter::new(params.ground_pressure_pa)?;
         Ok(Self {
-            estimator: Estimator::new(altimeter, EstimatorGains::default())?,
-            sequencer: Sequencer::new(SequencerConfig::from_parameters(params)),
-            controller: Controller::new(params),
+            estimator: Estimator::new(altimeter, tuning.estimator_tau_s, period_s)?,
+            sequencer: Sequencer::new(SequencerConfig::new(params, &tuning)),
+            controller: Controller::new(params, &tuning),
         })
     }
 
@@ -70,33 +81,48 @@ impl FlightComputer {
 
     /// Runs one cycle on `frame`.
     pub fn cycle(&mut self, frame: &SensorFrame) -> CycleOutput {
-        let baro_pa = frame.is_valid(VALID_BARO).then_some(frame.baro_pressure_pa);
-        let estimate = self.estimator.update(frame.sim_time_ns, baro_pa);
+        let valid = |bit| frame.is_valid(bit);
+        let imu = valid(VALID_IMU).then_some(frame.imu_specific_force_body_mps2);
+        let [vn, ve, _] = frame.gnss_velocity_ned_mps;
+        let estimate = self.estimator.update(&EstimatorInput {
+            sim_time_ns: frame.sim_time_ns,
+            baro_pressure_pa: valid(VALID_BARO).then_some(frame.baro_pressure_pa),
+            imu_specific_force_z_mps2: imu.map(|f| f[2]),
+            altimeter_range_m: valid(VALID_ALTIMETER).then_some(frame.altimeter_range_m),
+            gnss_velocity_ne_mps: valid(VALID_GNSS).then_some([vn, ve]),
+        });
+        let rotor_speed_radps = valid(VALID_ROTOR_SPEED)
+            .then_some(frame.rotor_speed_radps)
+            .filter(|w| w.is_finite());
         let input = SequencerInput {
             estimate,
-            deploy_switch_deployed: frame.is_valid(VALID_DEPLOY_SWITCH)
+            deploy_switch_deployed: valid(VALID_DEPLOY_SWITCH)
                 && frame.deploy_switch_state == DEPLOY_SWITCH_DEPLOYED,
+            rotor_speed_radps,
+            specific_force_mps2: imu
+                .map(|[x, y, z]| (x * x + y * y + z * z).sqrt())
+                .filter(|f| f.is_finite()),
         };
         let transition = self.sequencer.step(&input);
         let mode = self.sequencer.mode();
         let control = self
             .controller
-            .command(mode, self.sequencer.deploy_requested());
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+            .command(frame.sim_time_ns, mode, rotor_speed_radps);
         let mut spare = [0.0; 4];
         spare[SPARE_MEASURED_HEIGHT_M] = estimate.measured_height_m.unwrap_or(0.0);
-        spare[SPARE_BARO_VALID] = flag(estimate.baro_valid());
-        spare[SPARE_ESTIMATOR_INITIALIZED] = flag(estimate.initialized);
+        spare[SPARE_TIME_TO_IMPACT_S] = estimate.time_to_impact_s().unwrap_or(0.0);
+        spare[SPARE_ACCEL_BIAS_MPS2] = estimate.accel_bias_mps2;
+        spare[SPARE_ALTIMETER_WEIGHT] = estimate.altimeter_weight;
         let telemetry = FswTelemetry {
             echoed_sequence: frame.sequence,
             estimated_altitude_m: estimate.height_above_ground_m,
             estimated_vertical_speed_up_mps: estimate.vertical_speed_up_mps,
-            estimated_dynamic_pressure_pa: estimate.vertical_dynamic_pressure_pa,
+            estimated_dynamic_pressure_pa: estimate.dynamic_pressure_pa,
             rotor_speed_setpoint_radps: control.rotor_speed_setpoint_radps,
             controller_integrator_rad: control.integrator_rad,
             spare,
             fsw_mode: mode.code(),
-            mode_reason: 0,
+            mode_reason: self.sequencer.reason_code(),
         };
         let command = ActuatorCommand {
             echoed_sequence: frame.sequence,

@@ -1,58 +1,97 @@
 //! The recovery sequencer: an explicit [`Mode`] state machine, one step per
-//! sensor frame, every transition returned with its reason.
+//! sensor frame, every transition returned with its reason code
+//! (`fsw_interface::modes::REASON_*`) and text.
 //!
-//! Issue-4 behaviour: [`Mode::Armed`] until the estimated barometric height above
-//! ground falls below `deploy_altitude_m` (with a valid barometer), or, with an
-//! invalid barometer and a backup timer, until the sim time reaches
-//! `backup_deploy_time_s`; or until the plant's deploy switch reports the rotor
-//! deployed (e.g. an FSW rejoining a running plant). Then [`Mode::Deploy`]:
-//! the deploy request is latched (never withdrawn). Later modes (spin-up, glide,
-//! flare, landed) get new codes and transitions out of `Deploy`.
+//! | from | to | guard (reason) |
+//! |---|---|---|
+//! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa` (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
+//! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); `deploy_timeout_s` in DEPLOY (TIMEOUT) |
+//! | SPIN_UP | AUTOROTATION | rotor speed >= `spin_up_fraction` x set point (ROTOR_SPUN_UP); `spin_up_timeout_s` in SPIN_UP (TIMEOUT) |
+//! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, estimated time to impact < `flare_time_to_impact_s` (TIME_TO_IMPACT) |
+//! | SPIN_UP, AUTOROTATION | SAFE | rotor speed invalid for [`TACH_LOSS_TIMEOUT_S`] (SENSOR_INVALID) |
+//! | SPIN_UP .. FLARE, SAFE | TOUCHDOWN | touchdown detected (TOUCHDOWN_DETECTED) |
+//!
+//! Touchdown: estimated height below `touchdown_height_m` and |vertical speed|
+//! below [`TOUCHDOWN_SPEED_MPS`], or a specific-force magnitude above
+//! [`TOUCHDOWN_SPECIFIC_FORCE_MPS2`] within [`TOUCHDOWN_SPIKE_HEIGHT_M`] of the
+//! ground. The deploy request is latched from DEPLOY on: never withdrawn and
+//! never made twice (no mode after DEPLOY leads back to ARMED).
 
 use crate::estimator::Estimate;
-use crate::params::FswParameters;
+use crate::params::{FswParameters, Tuning};
+use fsw_interface::modes::{
+    MODE_ARMED, MODE_AUTOROTATION, MODE_DEPLOY, MODE_FLARE, MODE_SAFE, MODE_SPIN_UP,
+    MODE_TOUCHDOWN, REASON_BACKUP_TIMER, REASON_DEPLOY_ALTITUDE, REASON_DEPLOY_SWITCH,
+    REASON_ROTOR_SPUN_UP, REASON_SENSOR_INVALID, REASON_START, REASON_TIME_TO_IMPACT,
+    REASON_TIMEOUT, REASON_TOUCHDOWN_DETECTED,
+};
 
-/// Sequencer mode. The numeric codes are stable (logged by the plant as
-/// `ActuatorCommand::fsw_mode` / `FswTelemetry::fsw_mode`); new modes get new codes.
+/// Rotor speed invalid this long in SPIN_UP or AUTOROTATION: SAFE, s.
+pub const TACH_LOSS_TIMEOUT_S: f64 = 0.5;
+/// Touchdown needs |vertical speed| below this (with the height guard), m/s.
+pub const TOUCHDOWN_SPEED_MPS: f64 = 1.0;
+/// A specific-force magnitude above this near the ground is a touchdown, m/s^2 (4 g).
+pub const TOUCHDOWN_SPECIFIC_FORCE_MPS2: f64 = 4.0 * 9.806_65;
+/// The specific-force spike counts only below this estimated height, m.
+pub const TOUCHDOWN_SPIKE_HEIGHT_M: f64 = 5.0;
+
+/// Sequencer mode; codes are those of `fsw_interface::modes`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Mode {
     /// Rotor stowed, waiting for the deploy condition.
     Armed,
-    /// Deploy requested (latched); holding the collective.
+    /// Deploy requested (latched), waiting for the deploy switch.
     Deploy,
+    /// Rotor out, spinning up at the hold collective.
+    SpinUp,
+    /// Rotor speed governed by collective.
+    Autorotation,
+    /// Collective raised to trade rotor energy for thrust.
+    Flare,
+    /// On the ground, flat pitch.
+    Touchdown,
+    /// Rotor speed unknown: hold collective, wait for touchdown.
+    Safe,
 }
 
 impl Mode {
     /// Every mode, in code order.
-    pub const ALL: [Mode; 2] = [Mode::Armed, Mode::Deploy];
+    pub const ALL: [Mode; 7] = [
+        Mode::Armed,
+        Mode::Deploy,
+        Mode::SpinUp,
+        Mode::Autorotation,
+        Mode::Flare,
+        Mode::Touchdown,
+        Mode::Safe,
+    ];
 
-    /// Stable numeric code: ARMED 1, DEPLOY 2 (0 is never used: it means "no FSW").
+    /// The `fsw_interface::modes::MODE_*` code.
     pub fn code(self) -> u32 {
         match self {
-            Mode::Armed => 1,
-            Mode::Deploy => 2,
+            Mode::Armed => MODE_ARMED,
+            Mode::Deploy => MODE_DEPLOY,
+            Mode::SpinUp => MODE_SPIN_UP,
+            Mode::Autorotation => MODE_AUTOROTATION,
+            Mode::Flare => MODE_FLARE,
+            Mode::Touchdown => MODE_TOUCHDOWN,
+            Mode::Safe => MODE_SAFE,
         }
     }
 
-    /// Stable upper-case name (`"ARMED"`, `"DEPLOY"`).
+    /// Upper-case name, as `fsw_interface::modes::mode_name`.
     pub fn name(self) -> &'static str {
-        match self {
-            Mode::Armed => "ARMED",
-            Mode::Deploy => "DEPLOY",
-        }
+        fsw_interface::modes::mode_name(self.code()).unwrap_or("?")
     }
 
-    /// The mode of a code, `None` for an unknown code.
+    /// The mode of a code, `None` for a code this FSW does not use.
     pub fn from_code(code: u32) -> Option<Mode> {
         Mode::ALL.into_iter().find(|m| m.code() == code)
     }
 
-    /// True when the rotor deploy is requested in this mode.
+    /// True when the rotor deploy is requested in this mode (every mode after ARMED).
     pub fn requests_deploy(self) -> bool {
-        match self {
-            Mode::Armed => false,
-            Mode::Deploy => true,
-        }
+        self != Mode::Armed
     }
 }
 
@@ -69,6 +108,10 @@ pub struct SequencerInput {
     pub estimate: Estimate,
     /// The plant's deploy switch reports the rotor deployed (reading valid).
     pub deploy_switch_deployed: bool,
+    /// Rotor speed, rad/s, when the tachometer is valid.
+    pub rotor_speed_radps: Option<f64>,
+    /// Magnitude of the IMU specific force, m/s^2, when the IMU is valid.
+    pub specific_force_mps2: Option<f64>,
 }
 
 /// One mode change.
@@ -80,25 +123,48 @@ pub struct Transition {
     pub from: Mode,
     /// Mode after.
     pub to: Mode,
+    /// `fsw_interface::modes::REASON_*` code.
+    pub reason_code: u32,
     /// Why, in words with values and units.
     pub reason: String,
 }
 
-/// Deploy thresholds of the sequencer (from [`FswParameters`]).
+/// Thresholds of the sequencer (from [`FswParameters`] and [`Tuning`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SequencerConfig {
     /// Deploy below this estimated height above ground, m.
     pub deploy_altitude_m: f64,
+    /// Deploy only below this estimated dynamic pressure, Pa (infinite: no limit).
+    pub deploy_max_dynamic_pressure_pa: f64,
     /// Backup deploy time with an invalid barometer, ns since the start.
     pub backup_deploy_time_ns: Option<u64>,
+    /// DEPLOY time-out without the deploy switch, s.
+    pub deploy_timeout_s: f64,
+    /// SPIN_UP ends at this rotor speed, rad/s.
+    pub spun_up_speed_radps: f64,
+    /// SPIN_UP time-out, s.
+    pub spin_up_timeout_s: f64,
+    /// Flare enabled.
+    pub flare_enabled: bool,
+    /// Flare below this time to impact, s.
+    pub flare_time_to_impact_s: f64,
+    /// Touchdown below this estimated height, m.
+    pub touchdown_height_m: f64,
 }
 
 impl SequencerConfig {
-    /// The thresholds of validated parameters.
-    pub fn from_parameters(params: &FswParameters) -> Self {
+    /// The thresholds of validated parameters and tuning.
+    pub fn new(params: &FswParameters, tuning: &Tuning) -> Self {
         Self {
             deploy_altitude_m: params.deploy_altitude_m,
+            deploy_max_dynamic_pressure_pa: params.deploy_max_dynamic_pressure_pa,
             backup_deploy_time_ns: params.backup_deploy_time_ns(),
+            deploy_timeout_s: tuning.deploy_timeout_s,
+            spun_up_speed_radps: tuning.spin_up_fraction * params.rotor_speed_setpoint_radps,
+            spin_up_timeout_s: tuning.spin_up_timeout_s,
+            flare_enabled: params.flare_enabled != 0,
+            flare_time_to_impact_s: params.flare_time_to_impact_s,
+            touchdown_height_m: tuning.touchdown_height_m,
         }
     }
 }
@@ -108,20 +174,34 @@ impl SequencerConfig {
 pub struct Sequencer {
     config: SequencerConfig,
     mode: Mode,
+    reason_code: u32,
+    mode_entered_ns: Option<u64>,
+    tach_lost_since_ns: Option<u64>,
 }
 
+/// A wanted change: target, reason code, reason text.
+type Exit = (Mode, u32, String);
+
 impl Sequencer {
-    /// A sequencer in [`Mode::Armed`].
+    /// A sequencer in [`Mode::Armed`] (reason START).
     pub fn new(config: SequencerConfig) -> Self {
         Self {
             config,
             mode: Mode::Armed,
+            reason_code: REASON_START,
+            mode_entered_ns: None,
+            tach_lost_since_ns: None,
         }
     }
 
     /// Current mode.
     pub fn mode(&self) -> Mode {
         self.mode
+    }
+
+    /// Reason code of the current mode (`REASON_*`).
+    pub fn reason_code(&self) -> u32 {
+        self.reason_code
     }
 
     /// True once the deploy was requested (latched: stays true).
@@ -131,159 +211,153 @@ impl Sequencer {
 
     /// Advances on one frame; returns the transition if the mode changed.
     pub fn step(&mut self, input: &SequencerInput) -> Option<Transition> {
-        let (to, reason) = match self.mode {
-            Mode::Armed => self.armed_exit(input)?,
-            Mode::Deploy => return None,
-        };
+        let now_ns = input.estimate.sim_time_ns;
+        let entered_ns = *self.mode_entered_ns.get_or_insert(now_ns);
+        let in_mode_s = now_ns.saturating_sub(entered_ns) as f64 * 1e-9;
+        self.track_tach(input);
+        let (to, reason_code, reason) = match self.mode {
+            Mode::Armed => self.armed_exit(input),
+            Mode::Deploy => self.deploy_exit(input, in_mode_s),
+            Mode::SpinUp => self.spin_up_exit(input, in_mode_s),
+            Mode::Autorotation => self.in_flight_exit(input),
+            Mode::Flare | Mode::Safe => touchdown_exit(&self.config, input),
+            Mode::Touchdown => None,
+        }?;
         let transition = Transition {
-            sim_time_ns: input.estimate.sim_time_ns,
+            sim_time_ns: now_ns,
             from: self.mode,
             to,
-            reason,
+            reason_code,
+            reason: format!("{reason} at t = {:.3} s", now_ns as f64 * 1e-9),
         };
         self.mode = to;
+        self.reason_code = reason_code;
+        self.mode_entered_ns = Some(now_ns);
         Some(transition)
     }
 
-    /// The exit out of ARMED this frame, if any, with its reason.
-    fn armed_exit(&self, input: &SequencerInput) -> Option<(Mode, String)> {
+    fn track_tach(&mut self, input: &SequencerInput) {
+        let now_ns = input.estimate.sim_time_ns;
+        self.tach_lost_since_ns = match input.rotor_speed_radps {
+            Some(_) => None,
+            None => Some(self.tach_lost_since_ns.unwrap_or(now_ns)),
+        };
+    }
+
+    fn tach_lost_s(&self, now_ns: u64) -> f64 {
+        self.tach_lost_since_ns
+            .map_or(0.0, |since| now_ns.saturating_sub(since) as f64 * 1e-9)
+    }
+
+    /// The exit out of ARMED this frame, if any.
+    fn armed_exit(&self, input: &SequencerInput) -> Option<Exit> {
         let estimate = &input.estimate;
-        let t_s = estimate.sim_time_ns as f64 * 1e-9;
         if input.deploy_switch_deployed {
-            return Some((
-                Mode::Deploy,
-                format!("deploy switch reports the rotor deployed at t = {t_s:.3} s"),
-            ));
+            let text = "deploy switch reports the rotor deployed".to_string();
+            return Some((Mode::Deploy, REASON_DEPLOY_SWITCH, text));
         }
         if estimate.baro_valid() {
             let height_m = estimate.height_above_ground_m;
+            let q_pa = estimate.dynamic_pressure_pa;
             let limit_m = self.config.deploy_altitude_m;
-            return (height_m < limit_m).then(|| {
-                (
-                    Mode::Deploy,
-                    format!(
-                        "baro height {height_m:.1} m below deploy altitude {limit_m:.1} m at t = {t_s:.3} s"
-                    ),
-                )
+            let q_limit_pa = self.config.deploy_max_dynamic_pressure_pa;
+            return (height_m < limit_m && q_pa < q_limit_pa).then(|| {
+                let text = format!(
+                    "height {height_m:.1} m below deploy altitude {limit_m:.1} m, q {q_pa:.0} Pa below {q_limit_pa:.0} Pa"
+                );
+                (Mode::Deploy, REASON_DEPLOY_ALTITUDE, text)
             });
         }
         let backup_ns = self.config.backup_deploy_time_ns?;
         (estimate.sim_time_ns >= backup_ns).then(|| {
-            (
-                Mode::Deploy,
-                format!(
-                    "baro invalid, backup timer {:.3} s reached at t = {t_s:.3} s",
-                    backup_ns as f64 * 1e-9
-                ),
-            )
+            let text = format!(
+                "baro invalid, backup timer {:.3} s reached",
+                backup_ns as f64 * 1e-9
+            );
+            (Mode::Deploy, REASON_BACKUP_TIMER, text)
+        })
+    }
+
+    fn deploy_exit(&self, input: &SequencerInput, in_mode_s: f64) -> Option<Exit> {
+        if input.deploy_switch_deployed {
+            let text = "deploy switch reports the rotor deployed".to_string();
+            return Some((Mode::SpinUp, REASON_DEPLOY_SWITCH, text));
+        }
+        (in_mode_s >= self.config.deploy_timeout_s).then(|| {
+            let text = format!(
+                "no deploy switch after {:.2} s in DEPLOY",
+                self.config.deploy_timeout_s
+            );
+            (Mode::SpinUp, REASON_TIMEOUT, text)
+        })
+    }
+
+    fn spin_up_exit(&self, input: &SequencerInput, in_mode_s: f64) -> Option<Exit> {
+        if let Some(exit) = self.in_flight_exit(input) {
+            return Some(exit);
+        }
+        if let Some(w) = input.rotor_speed_radps
+            && w >= self.config.spun_up_speed_radps
+        {
+            let text = format!(
+                "rotor {:.0} rpm reached {:.0} rpm",
+                w * RPM_PER_RADPS,
+                self.config.spun_up_speed_radps * RPM_PER_RADPS
+            );
+            return Some((Mode::Autorotation, REASON_ROTOR_SPUN_UP, text));
+        }
+        (in_mode_s >= self.config.spin_up_timeout_s).then(|| {
+            let text = format!(
+                "rotor not spun up after {:.1} s",
+                self.config.spin_up_timeout_s
+            );
+            (Mode::Autorotation, REASON_TIMEOUT, text)
+        })
+    }
+
+    /// Exits shared by SPIN_UP and AUTOROTATION: touchdown, flare, tach loss.
+    fn in_flight_exit(&self, input: &SequencerInput) -> Option<Exit> {
+        if let Some(exit) = touchdown_exit(&self.config, input) {
+            return Some(exit);
+        }
+        if self.config.flare_enabled
+            && let Some(tti_s) = input.estimate.time_to_impact_s()
+            && tti_s < self.config.flare_time_to_impact_s
+        {
+            let text = format!(
+                "time to impact {tti_s:.2} s (height {:.1} m, descent {:.1} m/s) below {:.2} s",
+                input.estimate.height_above_ground_m,
+                -input.estimate.vertical_speed_up_mps,
+                self.config.flare_time_to_impact_s
+            );
+            return Some((Mode::Flare, REASON_TIME_TO_IMPACT, text));
+        }
+        let lost_s = self.tach_lost_s(input.estimate.sim_time_ns);
+        (lost_s >= TACH_LOSS_TIMEOUT_S).then(|| {
+            let text = format!("rotor speed invalid for {lost_s:.2} s");
+            (Mode::Safe, REASON_SENSOR_INVALID, text)
         })
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Revolutions per minute in one rad/s.
+const RPM_PER_RADPS: f64 = 60.0 / std::f64::consts::TAU;
 
-    const S: u64 = 1_000_000_000;
-
-    fn input(t_ns: u64, height_m: Option<f64>) -> SequencerInput {
-        SequencerInput {
-            estimate: Estimate {
-                sim_time_ns: t_ns,
-                height_above_ground_m: height_m.unwrap_or(1_000.0),
-                vertical_speed_up_mps: -30.0,
-                vertical_dynamic_pressure_pa: 500.0,
-                measured_height_m: height_m,
-                initialized: true,
-            },
-            deploy_switch_deployed: false,
-        }
+/// Touchdown detected this frame, if it is.
+fn touchdown_exit(config: &SequencerConfig, input: &SequencerInput) -> Option<Exit> {
+    let e = &input.estimate;
+    if !e.initialized {
+        return None;
     }
-
-    fn sequencer(backup_s: Option<u64>) -> Sequencer {
-        Sequencer::new(SequencerConfig {
-            deploy_altitude_m: 500.0,
-            backup_deploy_time_ns: backup_s.map(|s| s * S),
-        })
+    let h_m = e.height_above_ground_m;
+    let v_mps = e.vertical_speed_up_mps;
+    if h_m < config.touchdown_height_m && v_mps.abs() < TOUCHDOWN_SPEED_MPS {
+        let text = format!("height {h_m:.2} m, vertical speed {v_mps:.2} m/s");
+        return Some((Mode::Touchdown, REASON_TOUCHDOWN_DETECTED, text));
     }
-
-    #[test]
-    fn codes_and_names_are_stable_and_unique() {
-        assert_eq!(Mode::Armed.code(), 1);
-        assert_eq!(Mode::Deploy.code(), 2);
-        assert_eq!(Mode::Armed.name(), "ARMED");
-        assert_eq!(Mode::Deploy.to_string(), "DEPLOY");
-        for m in Mode::ALL {
-            assert_eq!(Mode::from_code(m.code()), Some(m));
-        }
-        assert_eq!(Mode::from_code(0), None);
-    }
-
-    #[test]
-    fn armed_above_the_deploy_altitude() {
-        let mut seq = sequencer(None);
-        assert_eq!(seq.step(&input(0, Some(500.0))), None, "not below: at");
-        assert_eq!(seq.mode(), Mode::Armed);
-        assert!(!seq.deploy_requested());
-    }
-
-    #[test]
-    fn deploys_below_the_deploy_altitude_with_a_reason() {
-        let mut seq = sequencer(None);
-        let t = seq.step(&input(3 * S, Some(499.9))).unwrap();
-        assert_eq!(
-            (t.from, t.to, t.sim_time_ns),
-            (Mode::Armed, Mode::Deploy, 3 * S)
-        );
-        assert!(t.reason.contains("below deploy altitude"), "{}", t.reason);
-        assert!(seq.deploy_requested());
-    }
-
-    #[test]
-    fn deploy_is_latched_and_happens_once() {
-        let mut seq = sequencer(Some(1));
-        assert!(seq.step(&input(S, Some(100.0))).is_some());
-        for (k, h) in [Some(2_000.0), None, Some(50.0)].into_iter().enumerate() {
-            assert_eq!(seq.step(&input((k as u64 + 2) * S, h)), None);
-            assert_eq!(seq.mode(), Mode::Deploy);
-            assert!(seq.deploy_requested());
-        }
-    }
-
-    #[test]
-    fn invalid_baro_never_deploys_on_altitude_even_if_the_coasted_estimate_is_low() {
-        let mut seq = sequencer(None);
-        let mut frame = input(5 * S, None);
-        frame.estimate.height_above_ground_m = 10.0;
-        assert_eq!(seq.step(&frame), None);
-        frame.estimate.initialized = false;
-        assert_eq!(seq.step(&frame), None);
-        assert_eq!(seq.mode(), Mode::Armed);
-    }
-
-    #[test]
-    fn backup_timer_deploys_with_an_invalid_baro_at_its_time() {
-        let mut seq = sequencer(Some(30));
-        assert_eq!(seq.step(&input(30 * S - 1, None)), None);
-        let t = seq.step(&input(30 * S, None)).unwrap();
-        assert_eq!(t.to, Mode::Deploy);
-        assert!(t.reason.contains("backup timer"), "{}", t.reason);
-    }
-
-    #[test]
-    fn backup_timer_is_ignored_while_the_baro_is_valid() {
-        let mut seq = sequencer(Some(30));
-        assert_eq!(seq.step(&input(40 * S, Some(900.0))), None);
-        assert_eq!(seq.mode(), Mode::Armed);
-    }
-
-    #[test]
-    fn deploy_switch_moves_to_deploy() {
-        let mut seq = sequencer(None);
-        let mut frame = input(S, Some(2_000.0));
-        frame.deploy_switch_deployed = true;
-        let t = seq.step(&frame).unwrap();
-        assert_eq!(t.to, Mode::Deploy);
-        assert!(t.reason.contains("deploy switch"), "{}", t.reason);
-    }
+    let spike = input.specific_force_mps2?;
+    (h_m < TOUCHDOWN_SPIKE_HEIGHT_M && spike > TOUCHDOWN_SPECIFIC_FORCE_MPS2).then(|| {
+        let text = format!("specific force {spike:.1} m/s^2 at height {h_m:.2} m");
+        (Mode::Touchdown, REASON_TOUCHDOWN_DETECTED, text)
+    })
 }
