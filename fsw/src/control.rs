@@ -4,7 +4,12 @@
 //!   autorotation pitch).
 //! - AUTOROTATION: [`RotorSpeedGovernor`], a PI on the rotor speed error
 //!   `e = w - w_set` (rad/s; overspeed raises the collective, which loads the
-//!   rotor and slows it), `u = hold + kp e + I`, with anti-windup.
+//!   rotor and slows it), `u = hold + kp e + I`, with anti-windup, inside the
+//!   governor range `[governor_min_rad, governor_max_rad]` of the tuning. That
+//!   range must keep the rotor on the branch of its steady rpm-collective
+//!   curve where rpm falls as collective rises (for the baseline rotor about
+//!   -8 ..= -2 deg: below the rpm peak near -8 deg the sign flips, and from
+//!   about 0 deg the rotor stalls to a stop).
 //! - FLARE: `flare_collective_rad`, lowered by an underspeed guard when the
 //!   rotor slows towards `rotor_speed_min_radps`: `u = flare - k (w_g - w)` for
 //!   `w < w_g = w_min + 0.25 (w_set - w_min)`, with `k` such that `u = hold` at
@@ -123,8 +128,8 @@ impl Controller {
                 kp_rad_per_radps: tuning.rpm_kp_rad_per_radps,
                 ki_rad_per_rad: tuning.rpm_ki_rad_per_rad,
                 trim_rad: params.collective_hold_rad,
-                min_rad: params.collective_min_rad,
-                max_rad: params.collective_max_rad,
+                min_rad: tuning.governor_min_rad,
+                max_rad: tuning.governor_max_rad,
             }),
             last_time_ns: None,
         }

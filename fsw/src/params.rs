@@ -225,10 +225,10 @@ pub const SLOT_RPM_KI: usize = 1;
 pub const SLOT_SPIN_UP_FRACTION: usize = 2;
 /// Slot of `spare_params`: SPIN_UP time-out, s.
 pub const SLOT_SPIN_UP_TIMEOUT_S: usize = 3;
-/// Slot of `spare_params`: DEPLOY time-out without a deploy-switch confirmation, s.
-pub const SLOT_DEPLOY_TIMEOUT_S: usize = 4;
-/// Slot of `spare_params`: touchdown when the estimated height is below this, m.
-pub const SLOT_TOUCHDOWN_HEIGHT_M: usize = 5;
+/// Slot of `spare_params`: lowest collective of the rotor-speed governor, rad (0: collective_min_rad).
+pub const SLOT_GOVERNOR_MIN_RAD: usize = 4;
+/// Slot of `spare_params`: highest collective of the rotor-speed governor, rad (0: collective_max_rad).
+pub const SLOT_GOVERNOR_MAX_RAD: usize = 5;
 /// Slot of `spare_params`: collective after touchdown or in SAFE on the ground ("flat pitch"), rad.
 pub const SLOT_TOUCHDOWN_COLLECTIVE_RAD: usize = 6;
 /// Slot of `spare_params`: estimator time constant (third-order complementary filter), s.
@@ -242,10 +242,6 @@ pub const DEFAULT_RPM_KI_RAD_PER_RAD: f64 = 0.002;
 pub const DEFAULT_SPIN_UP_FRACTION: f64 = 0.9;
 /// Default of [`Tuning::spin_up_timeout_s`].
 pub const DEFAULT_SPIN_UP_TIMEOUT_S: f64 = 15.0;
-/// Default of [`Tuning::deploy_timeout_s`].
-pub const DEFAULT_DEPLOY_TIMEOUT_S: f64 = 2.0;
-/// Default of [`Tuning::touchdown_height_m`].
-pub const DEFAULT_TOUCHDOWN_HEIGHT_M: f64 = 0.5;
 /// Default of [`Tuning::touchdown_collective_rad`] (flat pitch).
 pub const DEFAULT_TOUCHDOWN_COLLECTIVE_RAD: f64 = 0.0;
 /// Default of [`Tuning::estimator_tau_s`].
@@ -265,10 +261,11 @@ pub struct Tuning {
     pub spin_up_fraction: f64,
     /// SPIN_UP time-out, s (> 0): AUTOROTATION anyway after it.
     pub spin_up_timeout_s: f64,
-    /// DEPLOY time-out, s (> 0): SPIN_UP after it even without the deploy switch.
-    pub deploy_timeout_s: f64,
-    /// Touchdown height threshold, m (> 0).
-    pub touchdown_height_m: f64,
+    /// Lowest collective the governor commands, rad: keeps it on the branch of
+    /// the rotor's rpm-collective curve where more collective means less rpm.
+    pub governor_min_rad: f64,
+    /// Highest collective the governor commands, rad (> `governor_min_rad`).
+    pub governor_max_rad: f64,
     /// Collective after touchdown ("flat pitch"), rad (inside the actuator range).
     pub touchdown_collective_rad: f64,
     /// Estimator time constant, s (>= 5 FSW periods is sensible; > 0).
@@ -287,8 +284,8 @@ impl Tuning {
             rpm_ki_rad_per_rad: slot(SLOT_RPM_KI, DEFAULT_RPM_KI_RAD_PER_RAD),
             spin_up_fraction: slot(SLOT_SPIN_UP_FRACTION, DEFAULT_SPIN_UP_FRACTION),
             spin_up_timeout_s: slot(SLOT_SPIN_UP_TIMEOUT_S, DEFAULT_SPIN_UP_TIMEOUT_S),
-            deploy_timeout_s: slot(SLOT_DEPLOY_TIMEOUT_S, DEFAULT_DEPLOY_TIMEOUT_S),
-            touchdown_height_m: slot(SLOT_TOUCHDOWN_HEIGHT_M, DEFAULT_TOUCHDOWN_HEIGHT_M),
+            governor_min_rad: slot(SLOT_GOVERNOR_MIN_RAD, params.collective_min_rad),
+            governor_max_rad: slot(SLOT_GOVERNOR_MAX_RAD, params.collective_max_rad),
             touchdown_collective_rad: slot(
                 SLOT_TOUCHDOWN_COLLECTIVE_RAD,
                 DEFAULT_TOUCHDOWN_COLLECTIVE_RAD,
@@ -303,8 +300,6 @@ impl Tuning {
         let positive = [
             ("spare_params[0] (rpm_kp_rad_per_radps)", self.rpm_kp_rad_per_radps),
             ("spare_params[3] (spin_up_timeout_s)", self.spin_up_timeout_s),
-            ("spare_params[4] (deploy_timeout_s)", self.deploy_timeout_s),
-            ("spare_params[5] (touchdown_height_m)", self.touchdown_height_m),
             ("spare_params[7] (estimator_tau_s)", self.estimator_tau_s),
         ];
         for (field, value) in positive {
@@ -325,6 +320,25 @@ impl Tuning {
             ));
         }
         let range = params.collective_min_rad..=params.collective_max_rad;
+        for (field, value) in [
+            ("spare_params[4] (governor_min_rad)", self.governor_min_rad),
+            ("spare_params[5] (governor_max_rad)", self.governor_max_rad),
+        ] {
+            if !range.contains(&value) {
+                return Err(error(
+                    field,
+                    value,
+                    "must lie inside [collective_min_rad, collective_max_rad]",
+                ));
+            }
+        }
+        if self.governor_min_rad >= self.governor_max_rad {
+            return Err(error(
+                "spare_params[4] (governor_min_rad)",
+                self.governor_min_rad,
+                "must be below governor_max_rad (spare_params[5])",
+            ));
+        }
         if !range.contains(&self.touchdown_collective_rad) {
             return Err(error(
                 "spare_params[6] (touchdown_collective_rad)",
@@ -460,6 +474,8 @@ mod tests {
             (SLOT_RPM_KI, -0.1),
             (SLOT_SPIN_UP_FRACTION, 1.5),
             (SLOT_TOUCHDOWN_COLLECTIVE_RAD, 1.0),
+            (SLOT_GOVERNOR_MIN_RAD, 0.3),
+            (SLOT_GOVERNOR_MAX_RAD, -0.34),
             (SLOT_ESTIMATOR_TAU_S, f64::INFINITY),
         ] {
             let mut hs = plant_handshake();

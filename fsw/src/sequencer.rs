@@ -5,13 +5,13 @@
 //! | from | to | guard (reason) |
 //! |---|---|---|
 //! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa` (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
-//! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); `deploy_timeout_s` in DEPLOY (TIMEOUT) |
+//! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); [`DEPLOY_TIMEOUT_S`] in DEPLOY (TIMEOUT) |
 //! | SPIN_UP | AUTOROTATION | rotor speed >= `spin_up_fraction` x set point (ROTOR_SPUN_UP); `spin_up_timeout_s` in SPIN_UP (TIMEOUT) |
 //! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, estimated time to impact < `flare_time_to_impact_s` (TIME_TO_IMPACT) |
 //! | SPIN_UP, AUTOROTATION | SAFE | rotor speed invalid for [`TACH_LOSS_TIMEOUT_S`] (SENSOR_INVALID) |
 //! | SPIN_UP .. FLARE, SAFE | TOUCHDOWN | touchdown detected (TOUCHDOWN_DETECTED) |
 //!
-//! Touchdown: estimated height below `touchdown_height_m` and |vertical speed|
+//! Touchdown: estimated height below [`TOUCHDOWN_HEIGHT_M`] and |vertical speed|
 //! below [`TOUCHDOWN_SPEED_MPS`], or a specific-force magnitude above
 //! [`TOUCHDOWN_SPECIFIC_FORCE_MPS2`] within [`TOUCHDOWN_SPIKE_HEIGHT_M`] of the
 //! ground. The deploy request is latched from DEPLOY on: never withdrawn and
@@ -26,14 +26,19 @@ use fsw_interface::modes::{
     REASON_TIMEOUT, REASON_TOUCHDOWN_DETECTED,
 };
 
+/// DEPLOY lasts at most this long without the deploy switch, s.
+pub const DEPLOY_TIMEOUT_S: f64 = 2.0;
+/// Touchdown needs the estimated height below this (with the speed guard), m.
+pub const TOUCHDOWN_HEIGHT_M: f64 = 0.5;
 /// Rotor speed invalid this long in SPIN_UP or AUTOROTATION: SAFE, s.
 pub const TACH_LOSS_TIMEOUT_S: f64 = 0.5;
 /// Touchdown needs |vertical speed| below this (with the height guard), m/s.
 pub const TOUCHDOWN_SPEED_MPS: f64 = 1.0;
-/// A specific-force magnitude above this near the ground is a touchdown, m/s^2 (4 g).
-pub const TOUCHDOWN_SPECIFIC_FORCE_MPS2: f64 = 4.0 * 9.806_65;
+/// A specific-force magnitude above this near the ground is a touchdown, m/s^2 (8 g:
+/// above the flare's rotor thrust, about 4 g on the baseline).
+pub const TOUCHDOWN_SPECIFIC_FORCE_MPS2: f64 = 8.0 * 9.806_65;
 /// The specific-force spike counts only below this estimated height, m.
-pub const TOUCHDOWN_SPIKE_HEIGHT_M: f64 = 5.0;
+pub const TOUCHDOWN_SPIKE_HEIGHT_M: f64 = 1.5;
 
 /// Sequencer mode; codes are those of `fsw_interface::modes`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -159,12 +164,12 @@ impl SequencerConfig {
             deploy_altitude_m: params.deploy_altitude_m,
             deploy_max_dynamic_pressure_pa: params.deploy_max_dynamic_pressure_pa,
             backup_deploy_time_ns: params.backup_deploy_time_ns(),
-            deploy_timeout_s: tuning.deploy_timeout_s,
+            deploy_timeout_s: DEPLOY_TIMEOUT_S,
             spun_up_speed_radps: tuning.spin_up_fraction * params.rotor_speed_setpoint_radps,
             spin_up_timeout_s: tuning.spin_up_timeout_s,
             flare_enabled: params.flare_enabled != 0,
             flare_time_to_impact_s: params.flare_time_to_impact_s,
-            touchdown_height_m: tuning.touchdown_height_m,
+            touchdown_height_m: TOUCHDOWN_HEIGHT_M,
         }
     }
 }

@@ -348,6 +348,9 @@ pub struct FswSpec {
     /// `flare_collective_deg` converted: collective in the flare, rad
     /// (default 10 deg; inside the actuator range).
     pub flare_collective_rad: f64,
+    /// The FSW tuning keys, sent in `Handshake::spare_params`
+    /// (see [`super::fsw::FswTuning`]).
+    pub tuning: super::fsw::FswTuning,
 }
 
 impl FswSpec {

@@ -47,6 +47,11 @@ pub(super) fn plant_handshake(
     hs.flare_time_to_impact_s = fsw.flare_time_to_impact_s;
     hs.flare_collective_rad = fsw.flare_collective_rad;
     hs.flare_enabled = u32::from(fsw.flare_enabled);
+    // Slots of the reference FSW's tuning (fsw::params::SLOT_*): [0] rpm PI kp,
+    // rad per rad/s; [1] ki, rad per (rad/s s); [2] spin-up fraction of the set
+    // point; [3] spin-up time-out, s; [4] governor lowest collective, rad; [5]
+    // governor highest collective, rad; [6] flat pitch after touchdown, rad; [7] estimator time constant, s.
+    hs.spare_params = fsw.tuning.spare_params();
     Ok(hs)
 }
 
