@@ -9,10 +9,11 @@
 //! - Measurement `z`: the barometric height (US76 inverted, [`BaroAltimeter`]),
 //!   blended with the altimeter range near the ground: weight `w = 0` above
 //!   [`ALTIMETER_BLEND_TOP_M`], 1 below [`ALTIMETER_BLEND_FULL_M`], linear in
-//!   between; the altimeter alone when the barometer is invalid.
-//! - Filter, per frame of `dt` s, time constant `tau`: `r = z - h`;
-//!   `b += r dt / tau^3`, `v += 3 r dt / tau^2`, `h += 3 r dt / tau`; then
-//!   `h += v dt + (a + b) dt^2 / 2`, `v += (a + b) dt`. Without a measurement the
+//!   between; the altimeter alone when the barometer is invalid; ignored while
+//!   the barometric height is above [`ALTIMETER_BARO_GATE_M`].
+//! - Filter, per frame of `dt` s, time constant `tau`: predict
+//!   `h += v dt + (a + b) dt^2 / 2`, `v += (a + b) dt`; then correct with
+//!   `r = z - h`: `b += r dt / tau^3`, `v += 3 r dt / tau^2`, `h += 3 r dt / tau`. Without a measurement the
 //!   filter coasts on the IMU; without the IMU on the bias state only.
 //! - Start: the vertical speed is integrated from the first frame (released at
 //!   rest at t = 0: `v = 0`); the height starts at the first measurement.
@@ -27,6 +28,9 @@ use crate::baro::{BaroAltimeter, BaroError, G0_MPS2, Us76};
 pub const ALTIMETER_BLEND_TOP_M: f64 = 35.0;
 /// Below this altimeter range the altimeter alone is the height measurement, m.
 pub const ALTIMETER_BLEND_FULL_M: f64 = 15.0;
+/// A valid barometric height above this makes an altimeter reading
+/// implausible (a false near-ground echo): the altimeter is then ignored, m.
+pub const ALTIMETER_BARO_GATE_M: f64 = 100.0;
 /// Largest plausible frame-to-frame step of the sim time, s: a longer gap (or
 /// a backwards step) restarts the filter.
 pub const MAX_FRAME_GAP_S: f64 = 1.0;
@@ -151,9 +155,10 @@ impl Estimator {
         let baro_height_m = input
             .baro_pressure_pa
             .and_then(|p_pa| self.measure_baro_height_m(p_pa));
+        let baro_high = baro_height_m.is_some_and(|h| h > ALTIMETER_BARO_GATE_M);
         let altimeter_m = input
             .altimeter_range_m
-            .filter(|r| r.is_finite() && *r >= 0.0);
+            .filter(|r| r.is_finite() && *r >= 0.0 && !baro_high);
         let (measured_height_m, altimeter_weight) = blend_height_m(baro_height_m, altimeter_m);
         if let Some([n, e]) = input.gnss_velocity_ne_mps
             && n.is_finite()
@@ -225,6 +230,11 @@ impl Estimator {
         }
         let mut next = previous;
         next.sim_time_ns = sim_time_ns;
+        let a_mps2 = accel_up_mps2.unwrap_or(0.0) + next.bias_mps2;
+        next.height_m = next
+            .height_m
+            .map(|h| h + next.speed_up_mps * dt_s + 0.5 * a_mps2 * dt_s * dt_s);
+        next.speed_up_mps += a_mps2 * dt_s;
         match (next.height_m, measured_m) {
             (Some(h_m), Some(z_m)) => {
                 let r_m = z_m - h_m;
@@ -236,11 +246,6 @@ impl Estimator {
             (None, Some(z_m)) => next.height_m = Some(z_m),
             _ => {}
         }
-        let a_mps2 = accel_up_mps2.unwrap_or(0.0) + next.bias_mps2;
-        next.height_m = next
-            .height_m
-            .map(|h| h + next.speed_up_mps * dt_s + 0.5 * a_mps2 * dt_s * dt_s);
-        next.speed_up_mps += a_mps2 * dt_s;
         next
     }
 
@@ -321,8 +326,8 @@ mod tests {
         let p_pa = atmosphere.pressure_pa(800.0).unwrap();
         let e1 = est.update(&frame(1, Some(p_pa), Some(0.0)));
         assert!(e1.baro_valid());
-        // Free fall during one frame before the measurement: v = -g dt.
-        assert!((e1.vertical_speed_up_mps + 2.0 * G0_MPS2 * 0.01).abs() < 0.05, "{e1:?}");
+        // Free fall during one frame before the measurement: v ~ -g dt.
+        assert!((e1.vertical_speed_up_mps + G0_MPS2 * 0.01).abs() < 0.01, "{e1:?}");
         let e2 = est.update(&frame(2, None, Some(-G0_MPS2)));
         assert!(e2.initialized && !e2.baro_valid());
         assert!(e2.height_above_ground_m < e1.height_above_ground_m);
@@ -343,6 +348,12 @@ mod tests {
         assert!((e.measured_height_m.unwrap() - 18.5).abs() < 0.01, "{e:?}");
         input.baro_pressure_pa = None;
         assert_eq!(est.update(&input).measured_height_m, Some(25.0));
+        // A near-ground echo while the barometer reads 2 km is ignored.
+        input.baro_pressure_pa = Some(atmosphere.pressure_pa(2_000.0).unwrap());
+        input.altimeter_range_m = Some(0.0);
+        let e = est.update(&input);
+        assert_eq!(e.altimeter_weight, 0.0);
+        assert!((e.measured_height_m.unwrap() - 2_000.0).abs() < 0.01);
     }
 
     #[test]

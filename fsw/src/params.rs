@@ -474,8 +474,8 @@ mod tests {
             (SLOT_RPM_KI, -0.1),
             (SLOT_SPIN_UP_FRACTION, 1.5),
             (SLOT_TOUCHDOWN_COLLECTIVE_RAD, 1.0),
-            (SLOT_GOVERNOR_MIN_RAD, 0.3),
-            (SLOT_GOVERNOR_MAX_RAD, -0.34),
+            (SLOT_GOVERNOR_MIN_RAD, 0.4),
+            (SLOT_GOVERNOR_MAX_RAD, -0.36),
             (SLOT_ESTIMATOR_TAU_S, f64::INFINITY),
         ] {
             let mut hs = plant_handshake();

@@ -27,7 +27,12 @@ fn plant_handshake() -> Handshake {
     hs.collective_hold_rad = 0.04;
     hs.collective_min_rad = -0.1;
     hs.collective_max_rad = 0.25;
-    hs.spare_params[2] = 42.0;
+    hs.rotor_speed_setpoint_radps = 170.0;
+    hs.rotor_speed_min_radps = 60.0;
+    hs.rotor_speed_max_radps = 250.0;
+    hs.flare_time_to_impact_s = 0.5;
+    hs.flare_collective_rad = 0.14;
+    hs.spare_params[2] = 0.8;
     hs
 }
 
@@ -73,6 +78,8 @@ fn frame(k: u64, altitude_m: f64, valid_mask: u32) -> SensorFrame {
         sim_time_ns: k * PERIOD_NS,
         plant_publish_wall_ns: monotonic_now_ns(),
         baro_pressure_pa: Us76::new().pressure_pa(altitude_m).unwrap(),
+        // Unaccelerated: the specific force balances gravity (body z down).
+        imu_specific_force_body_mps2: [0.0, 0.0, -fsw::baro::G0_MPS2],
         valid_mask,
         ..SensorFrame::default()
     }
@@ -103,7 +110,7 @@ fn answer_echoes_the_adopted_parameters_with_the_fsw_role() {
     assert_eq!(answer.deploy_altitude_m, 500.0);
     assert_eq!(answer.collective_hold_rad, 0.04);
     assert_eq!(answer.ground_pressure_pa, ours.ground_pressure_pa);
-    assert_eq!(answer.spare_params[2], 42.0);
+    assert_eq!(answer.spare_params[2], 0.8);
     end_run(&mut plant);
     assert_eq!(join(fsw).unwrap().exit, FswExit::EndOfRun);
 }
@@ -163,12 +170,13 @@ fn descending_pressure_deploys_at_the_first_frame_below_the_deploy_altitude() {
         let f = frame(k, ground_m + height_m(k), VALID_ALL);
         let (command, telemetry) = exchange(&mut plant, &f);
         assert_eq!(command.fsw_mode, telemetry.fsw_mode);
-        assert_eq!(command.collective_cmd_rad, 0.04);
+        assert_eq!(command.collective_cmd_rad, 0.04, "frame {k}: {command:?}");
         assert!(f.plant_publish_wall_ns <= command.fsw_receive_wall_ns);
         assert!(command.fsw_receive_wall_ns <= command.fsw_publish_wall_ns);
-        if k > 200 {
-            assert!((telemetry.estimated_altitude_m - height_m(k)).abs() < 0.01);
-            assert!((telemetry.estimated_vertical_speed_up_mps + 50.0).abs() < 0.01);
+        // The filter starts at rest (v = 0) and converges in ~10 time constants.
+        if k > 1_500 {
+            assert!((telemetry.estimated_altitude_m - height_m(k)).abs() < 0.05);
+            assert!((telemetry.estimated_vertical_speed_up_mps + 50.0).abs() < 0.05);
         }
         match (deploy_frame, command.deploy_request) {
             (None, DEPLOY_REQUEST_DEPLOY) => {
