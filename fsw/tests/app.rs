@@ -173,9 +173,11 @@ fn descending_pressure_deploys_at_the_first_frame_below_the_deploy_altitude() {
         assert_eq!(command.collective_cmd_rad, 0.04, "frame {k}: {command:?}");
         assert!(f.plant_publish_wall_ns <= command.fsw_receive_wall_ns);
         assert!(command.fsw_receive_wall_ns <= command.fsw_publish_wall_ns);
-        // The filter starts at rest (v = 0) and converges in ~10 time constants.
-        if k > 1_500 {
-            assert!((telemetry.estimated_altitude_m - height_m(k)).abs() < 0.05);
+        // The filter starts at rest (v = 0): the 50 m/s start error decays like
+        // (t/tau)^2 exp(-t/tau) (tau = 1.5 s), below 5 cm after 25 s.
+        if k > 2_500 {
+            let err_m = telemetry.estimated_altitude_m - height_m(k);
+            assert!(err_m.abs() < 0.05, "frame {k}: height error {err_m} m {telemetry:?}");
             assert!((telemetry.estimated_vertical_speed_up_mps + 50.0).abs() < 0.05);
         }
         match (deploy_frame, command.deploy_request) {
