@@ -327,7 +327,10 @@ mod tests {
         let e1 = est.update(&frame(1, Some(p_pa), Some(0.0)));
         assert!(e1.baro_valid());
         // Free fall during one frame before the measurement: v ~ -g dt.
-        assert!((e1.vertical_speed_up_mps + G0_MPS2 * 0.01).abs() < 0.01, "{e1:?}");
+        assert!(
+            (e1.vertical_speed_up_mps + G0_MPS2 * 0.01).abs() < 0.01,
+            "{e1:?}"
+        );
         let e2 = est.update(&frame(2, None, Some(-G0_MPS2)));
         assert!(e2.initialized && !e2.baro_valid());
         assert!(e2.height_above_ground_m < e1.height_above_ground_m);
@@ -371,10 +374,22 @@ mod tests {
     #[test]
     fn a_backwards_sim_time_restarts_the_filter() {
         let (mut est, atmosphere) = estimator();
-        est.update(&frame(5, Some(atmosphere.pressure_pa(500.0).unwrap()), None));
-        let e = est.update(&frame(5, Some(atmosphere.pressure_pa(490.0).unwrap()), None));
+        est.update(&frame(
+            5,
+            Some(atmosphere.pressure_pa(500.0).unwrap()),
+            None,
+        ));
+        let e = est.update(&frame(
+            5,
+            Some(atmosphere.pressure_pa(490.0).unwrap()),
+            None,
+        ));
         assert!(e.vertical_speed_up_mps.is_finite());
-        let back = est.update(&frame(0, Some(atmosphere.pressure_pa(1_000.0).unwrap()), None));
+        let back = est.update(&frame(
+            0,
+            Some(atmosphere.pressure_pa(1_000.0).unwrap()),
+            None,
+        ));
         assert!((back.height_above_ground_m - 1_000.0).abs() < 1e-6);
         assert_eq!(back.vertical_speed_up_mps, 0.0);
     }
@@ -383,7 +398,10 @@ mod tests {
     fn bad_time_constants_are_rejected() {
         let altimeter = BaroAltimeter::new(101_325.0).unwrap();
         for tau in [0.0, 0.015, f64::NAN, f64::INFINITY] {
-            assert!(Estimator::new(altimeter.clone(), tau, 0.01).is_err(), "{tau}");
+            assert!(
+                Estimator::new(altimeter.clone(), tau, 0.01).is_err(),
+                "{tau}"
+            );
         }
     }
 }

@@ -180,7 +180,10 @@ impl FswParameters {
     fn validate_rotor_speed(&self) -> Result<(), ParameterError> {
         positive_finite("rotor_speed_min_radps", self.rotor_speed_min_radps)?;
         positive_finite("rotor_speed_max_radps", self.rotor_speed_max_radps)?;
-        positive_finite("rotor_speed_setpoint_radps", self.rotor_speed_setpoint_radps)?;
+        positive_finite(
+            "rotor_speed_setpoint_radps",
+            self.rotor_speed_setpoint_radps,
+        )?;
         if self.rotor_speed_min_radps >= self.rotor_speed_max_radps {
             return Err(error(
                 "rotor_speed_min_radps",
@@ -298,8 +301,14 @@ impl Tuning {
 
     fn validate(&self, params: &FswParameters) -> Result<(), ParameterError> {
         let positive = [
-            ("spare_params[0] (rpm_kp_rad_per_radps)", self.rpm_kp_rad_per_radps),
-            ("spare_params[3] (spin_up_timeout_s)", self.spin_up_timeout_s),
+            (
+                "spare_params[0] (rpm_kp_rad_per_radps)",
+                self.rpm_kp_rad_per_radps,
+            ),
+            (
+                "spare_params[3] (spin_up_timeout_s)",
+                self.spin_up_timeout_s,
+            ),
             ("spare_params[7] (estimator_tau_s)", self.estimator_tau_s),
         ];
         for (field, value) in positive {
@@ -462,12 +471,18 @@ mod tests {
     #[test]
     fn tuning_defaults_for_zero_slots_and_rejects_bad_values() {
         let hs = plant_handshake();
-        let tuning = FswParameters::from_handshake(&hs).unwrap().tuning().unwrap();
+        let tuning = FswParameters::from_handshake(&hs)
+            .unwrap()
+            .tuning()
+            .unwrap();
         assert_eq!(tuning.spin_up_fraction, DEFAULT_SPIN_UP_FRACTION);
         assert_eq!(tuning.estimator_tau_s, DEFAULT_ESTIMATOR_TAU_S);
         let mut hs = plant_handshake();
         hs.spare_params[SLOT_RPM_KP] = 0.01;
-        let tuning = FswParameters::from_handshake(&hs).unwrap().tuning().unwrap();
+        let tuning = FswParameters::from_handshake(&hs)
+            .unwrap()
+            .tuning()
+            .unwrap();
         assert_eq!(tuning.rpm_kp_rad_per_radps, 0.01);
         for (slot, value) in [
             (SLOT_RPM_KP, -1.0),
@@ -481,7 +496,10 @@ mod tests {
             let mut hs = plant_handshake();
             hs.spare_params[slot] = value;
             let err = FswParameters::from_handshake(&hs).unwrap_err();
-            assert!(err.field.starts_with(&format!("spare_params[{slot}]")), "{err}");
+            assert!(
+                err.field.starts_with(&format!("spare_params[{slot}]")),
+                "{err}"
+            );
         }
     }
 

@@ -177,7 +177,10 @@ fn descending_pressure_deploys_at_the_first_frame_below_the_deploy_altitude() {
         // (t/tau)^2 exp(-t/tau) (tau = 1.5 s), below 5 cm after 25 s.
         if k > 2_500 {
             let err_m = telemetry.estimated_altitude_m - height_m(k);
-            assert!(err_m.abs() < 0.05, "frame {k}: height error {err_m} m {telemetry:?}");
+            assert!(
+                err_m.abs() < 0.05,
+                "frame {k}: height error {err_m} m {telemetry:?}"
+            );
             assert!((telemetry.estimated_vertical_speed_up_mps + 50.0).abs() < 0.05);
         }
         match (deploy_frame, command.deploy_request) {

@@ -116,13 +116,21 @@ fn build_tuning(
         "fsw.governor_min_collective_deg",
         raw.governor_min_collective_deg,
         min_deg,
-        Limits::from_below(min_deg, max_deg, "deg (fsw.collective_min_deg <= x < fsw.collective_max_deg)"),
+        Limits::from_below(
+            min_deg,
+            max_deg,
+            "deg (fsw.collective_min_deg <= x < fsw.collective_max_deg)",
+        ),
     )?;
     let gov_max_deg = ck.number_or(
         "fsw.governor_max_collective_deg",
         raw.governor_max_collective_deg,
         max_deg,
-        Limits::above_to(gov_min_deg, max_deg, "deg (fsw.governor_min_collective_deg < x <= fsw.collective_max_deg)"),
+        Limits::above_to(
+            gov_min_deg,
+            max_deg,
+            "deg (fsw.governor_min_collective_deg < x <= fsw.collective_max_deg)",
+        ),
     )?;
     let (kp, ki) = DEFAULT_RPM_GAINS;
     let kp = ck.number_or(
@@ -225,7 +233,10 @@ pub(crate) fn build_fsw(
         DEFAULT_FLARE.1,
         in_range,
     )?;
-    let range_deg = (collective_min_rad.to_degrees(), collective_max_rad.to_degrees());
+    let range_deg = (
+        collective_min_rad.to_degrees(),
+        collective_max_rad.to_degrees(),
+    );
     let tuning = build_tuning(&raw, range_deg, ck)?;
     let (setpoint, min, max) = build_rpm(
         raw.rotor_rpm_setpoint,
