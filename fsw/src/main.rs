@@ -20,18 +20,46 @@ PARAMETERS FROM THE PLANT'S HANDSHAKE (the scenario's [fsw] section; no flags):
   ground_pressure_pa         static pressure at the landing site (QFE), Pa:
                              barometric height = h(p) - h(ground), US76
   deploy_altitude_m          deploy when the estimated height falls below it, m
+  deploy_max_dynamic_pressure_pa  ... and the estimated q = rho V^2 / 2 is
+                             below it, Pa (inf: no limit)
   backup_deploy_time_s       barometer invalid: deploy at this sim time, s
                              (0 or negative: no backup timer)
-  collective_hold_rad        collective pitch held (must lie inside
-                             [collective_min_rad, collective_max_rad]), rad
-  collective_min_rad, collective_max_rad   actuator range, rad
+  collective_hold_rad        collective in ARMED, DEPLOY, SPIN_UP, SAFE and the
+                             governor trim, rad
+  collective_min_rad, collective_max_rad   actuator range, rad (every command inside)
+  rotor_speed_setpoint_radps governor set point, rad/s
+  rotor_speed_min_radps, rotor_speed_max_radps  rotor limits, rad/s (the flare
+                             lowers its collective from min + 25 % of the way
+                             to the set point, reaching the hold value at min)
+  flare_enabled              1: flare; 0: no flare
+  flare_time_to_impact_s     flare when height / descent rate falls below it, s
+  flare_collective_rad       collective in the flare, rad
+  spare_params[0..8]         tuning (scenario key; 0 in a slot: the default):
+    [0] rpm PI kp, rad per rad/s (rpm_kp_deg_per_rpm; default 0.004)
+    [1] rpm PI ki, rad per (rad/s s) (rpm_ki_deg_per_rpm_s; default 0.002)
+    [2] SPIN_UP ends at this fraction of the set point (spin_up_fraction; 0.9)
+    [3] SPIN_UP time-out, s (spin_up_timeout_s; 15)
+    [4] governor lowest collective, rad (governor_min_collective_deg;
+        default collective_min_rad)
+    [5] governor highest collective, rad (governor_max_collective_deg;
+        default collective_max_rad)
+    [6] collective after touchdown (flat pitch), rad (touchdown_collective_deg; 0)
+    [7] estimator time constant, s (estimator_time_constant_s; 1.5)
   peer_timeout_ns            no frame for this long: the plant is lost, ns
   plant_dt_ns, fsw_period_ns, actuator_latency_ns   rates, must match
-  deploy_max_dynamic_pressure_pa, rotor_speed_*, flare_*, spare_params:
-                             adopted and echoed, not used by this version
-The FSW echoes the parameters it adopted in its own handshake.
+The FSW echoes the parameters it adopted in its own handshake; a bad value is
+an error naming the field (exit 2), never clamped.
 
-MODES (ActuatorCommand::fsw_mode): 1 ARMED, 2 DEPLOY (deploy request latched).
+MODES (fsw_interface::modes): 1 ARMED -> 2 DEPLOY (height and q guards, or the
+  backup timer, or the deploy switch) -> 3 SPIN_UP (deploy switch, or 2 s) ->
+  4 AUTOROTATION (rpm governor; spun up, or the spin-up time-out) -> 5 FLARE
+  (time to impact) -> 6 TOUCHDOWN (height < 0.5 m and |v| < 1 m/s, or > 8 g
+  below 1.5 m); 7 SAFE (rotor speed invalid 0.5 s: hold collective). Every
+  change carries a REASON_* code in FswTelemetry.mode_reason.
+
+TELEMETRY SPARES: [0] blended height measurement, m; [1] time to impact, s
+  (0: not descending); [2] vertical accel bias estimate, m/s^2; [3] altimeter
+  weight (0..1).
 
 EXIT CODES: 0 end of run, 3 plant lost, 130 SIGINT/SIGTERM,
   2 bad arguments or handshake/parameter mismatch, 1 other errors.";
@@ -47,8 +75,9 @@ enum WaitArg {
     Hybrid,
 }
 
-/// Reference recovery flight software: deploys the rotor below a barometric
-/// height, then holds a fixed collective.
+/// Reference recovery flight software: estimates height and vertical speed
+/// (baro + IMU + altimeter), deploys the rotor below a height and dynamic
+/// pressure, governs the rotor speed with collective, flares before touchdown.
 #[derive(Debug, Parser)]
 #[command(name = "fsw", version, after_help = PARAMETERS_HELP)]
 struct Args {

@@ -492,6 +492,52 @@ mod tests {
     }
 
     #[test]
+    fn tuning_keys_have_defaults_are_converted_and_checked() {
+        let t = parse("").unwrap().fsw.tuning;
+        assert!((t.rpm_kp_rad_per_radps - 0.024 / 6.0).abs() < 1e-15);
+        assert_eq!((t.spin_up_fraction, t.spin_up_timeout_s), (0.9, 15.0));
+        assert!((t.governor_min_rad - (-20f64).to_radians()).abs() < 1e-15);
+        assert!((t.governor_max_rad - 20f64.to_radians()).abs() < 1e-15);
+        assert_eq!(t.estimator_time_constant_s, 1.5);
+        let sc = parse(
+            "[fsw]\nrpm_kp_deg_per_rpm = 0.06\ngovernor_min_collective_deg = -8.0\n\
+             governor_max_collective_deg = -1.0\ntouchdown_collective_deg = 2.0\n",
+        )
+        .unwrap();
+        let slots = sc.fsw.tuning.spare_params();
+        assert!((slots[0] - 0.01).abs() < 1e-15, "deg/rpm to rad per rad/s");
+        assert!((slots[4] - (-8f64).to_radians()).abs() < 1e-15);
+        assert!((slots[5] - (-1f64).to_radians()).abs() < 1e-15);
+        assert!((slots[6] - 2f64.to_radians()).abs() < 1e-15);
+        assert!(slots.iter().all(|v| v.is_finite()));
+        error(
+            "[fsw]\ngovernor_min_collective_deg = -5.0\ngovernor_max_collective_deg = -6.0\n",
+            "fsw.governor_max_collective_deg",
+            "fsw.governor_min_collective_deg",
+        );
+        error(
+            "[fsw]\nrpm_ki_deg_per_rpm_s = 0.0\n",
+            "fsw.rpm_ki_deg_per_rpm_s",
+            "0 < x",
+        );
+        error(
+            "[fsw]\nspin_up_fraction = 1.5\n",
+            "fsw.spin_up_fraction",
+            "<= 1",
+        );
+        error(
+            "[fsw]\ntouchdown_collective_deg = 30.0\n",
+            "fsw.touchdown_collective_deg",
+            "-20 <= x <= 20",
+        );
+        error(
+            "[fsw]\nestimator_time_constant_s = 0.0\n",
+            "fsw.estimator_time_constant_s",
+            "0.05",
+        );
+    }
+
+    #[test]
     fn a_dt_override_keeps_the_open_loop_working() {
         let sc = parse("[fsw]\nperiod_s = 0.01\n").unwrap();
         let odd = Overrides {
