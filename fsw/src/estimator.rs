@@ -10,7 +10,8 @@
 //!   blended with the altimeter range near the ground: weight `w = 0` above
 //!   [`ALTIMETER_BLEND_TOP_M`], 1 below [`ALTIMETER_BLEND_FULL_M`], linear in
 //!   between; the altimeter alone when the barometer is invalid; ignored while
-//!   the barometric height is above [`ALTIMETER_BARO_GATE_M`].
+//!   the barometric height is above [`ALTIMETER_BARO_GATE_M`]; the GNSS height
+//!   only when neither is valid (5 Hz and late: a fallback, not a blend).
 //! - Filter, per frame of `dt` s, time constant `tau`: predict
 //!   `h += v dt + (a + b) dt^2 / 2`, `v += (a + b) dt`; then correct with
 //!   `r = z - h`: `b += r dt / tau^3`, `v += 3 r dt / tau^2`, `h += 3 r dt / tau`. Without a measurement the
@@ -48,6 +49,9 @@ pub struct EstimatorInput {
     pub altimeter_range_m: Option<f64>,
     /// GNSS horizontal speed (north, east), m/s.
     pub gnss_velocity_ne_mps: Option<[f64; 2]>,
+    /// GNSS height above the landing site (`-position down`), m: the height
+    /// measurement of last resort, used only without baro and altimeter.
+    pub gnss_height_m: Option<f64>,
 }
 
 /// The estimate after one frame.
@@ -159,7 +163,10 @@ impl Estimator {
         let altimeter_m = input
             .altimeter_range_m
             .filter(|r| r.is_finite() && *r >= 0.0 && !baro_high);
-        let (measured_height_m, altimeter_weight) = blend_height_m(baro_height_m, altimeter_m);
+        let (mut measured_height_m, altimeter_weight) = blend_height_m(baro_height_m, altimeter_m);
+        if measured_height_m.is_none() {
+            measured_height_m = input.gnss_height_m.filter(|h| h.is_finite());
+        }
         if let Some([n, e]) = input.gnss_velocity_ne_mps
             && n.is_finite()
             && e.is_finite()
@@ -350,7 +357,12 @@ mod tests {
         assert!((e.altimeter_weight - 0.5).abs() < 1e-12);
         assert!((e.measured_height_m.unwrap() - 18.5).abs() < 0.01, "{e:?}");
         input.baro_pressure_pa = None;
+        input.gnss_height_m = Some(30.0);
         assert_eq!(est.update(&input).measured_height_m, Some(25.0));
+        input.altimeter_range_m = None;
+        let e = est.update(&input);
+        assert_eq!((e.measured_height_m, e.baro_valid()), (Some(30.0), false));
+        input.altimeter_range_m = Some(25.0);
         // A near-ground echo while the barometer reads 2 km is ignored.
         input.baro_pressure_pa = Some(atmosphere.pressure_pa(2_000.0).unwrap());
         input.altimeter_range_m = Some(0.0);

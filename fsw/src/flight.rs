@@ -84,12 +84,14 @@ impl FlightComputer {
         let valid = |bit| frame.is_valid(bit);
         let imu = valid(VALID_IMU).then_some(frame.imu_specific_force_body_mps2);
         let [vn, ve, _] = frame.gnss_velocity_ned_mps;
+        let gnss_down_m = frame.gnss_position_ned_m[2];
         let estimate = self.estimator.update(&EstimatorInput {
             sim_time_ns: frame.sim_time_ns,
             baro_pressure_pa: valid(VALID_BARO).then_some(frame.baro_pressure_pa),
             imu_specific_force_z_mps2: imu.map(|f| f[2]),
             altimeter_range_m: valid(VALID_ALTIMETER).then_some(frame.altimeter_range_m),
             gnss_velocity_ne_mps: valid(VALID_GNSS).then_some([vn, ve]),
+            gnss_height_m: valid(VALID_GNSS).then_some(-gnss_down_m),
         });
         let rotor_speed_radps = valid(VALID_ROTOR_SPEED)
             .then_some(frame.rotor_speed_radps)

@@ -233,7 +233,7 @@ impl Sequencer {
             from: self.mode,
             to,
             reason_code,
-            reason: format!("{reason} at t = {:.3} s", now_ns as f64 * 1e-9),
+            reason,
         };
         self.mode = to;
         self.reason_code = reason_code;

@@ -131,6 +131,7 @@ fn noisy_descent_errors(seed: u64) -> (f64, f64, f64, f64) {
             imu_specific_force_z_mps2: Some(f_z),
             altimeter_range_m: range,
             gnss_velocity_ne_mps: None,
+            gnss_height_m: None,
         });
         // Start at rest (v = 0) with truth at 12.5 m/s: judge after the
         // start transient (20 s, ~13 time constants).
@@ -222,4 +223,44 @@ fn flare_starts_at_the_time_to_impact_threshold_on_a_synthetic_descent() {
         "flare at frame {k} (h {h_m:.2} m), expected ~{expected_k}"
     );
     assert_eq!(flare_frame(false), None, "flare disabled");
+}
+
+#[test]
+fn without_a_barometer_the_backup_timer_deploys_and_the_altimeter_still_flares() {
+    let mut hs = example_plant_handshake();
+    hs.flare_enabled = 1;
+    hs.backup_deploy_time_s = 3.0;
+    let p = FswParameters::from_handshake(&hs).unwrap();
+    let mut fc = FlightComputer::new(&p, DT_S).unwrap();
+    let mut modes = Vec::new();
+    for k in 0..6_000u64 {
+        let h_m = 600.0 - 12.0 * k as f64 * DT_S;
+        if h_m < 0.0 {
+            break;
+        }
+        let mut f = descent_frame(k, h_m, p.rotor_speed_setpoint_radps);
+        f.valid_mask &= !VALID_BARO;
+        f.deploy_switch_state = fsw_interface::messages::DEPLOY_SWITCH_STOWED;
+        let out = fc.cycle(&f);
+        if let Some(t) = out.transition {
+            modes.push((t.to, t.reason_code, k));
+        }
+    }
+    use fsw_interface::modes::{REASON_BACKUP_TIMER, REASON_TIME_TO_IMPACT};
+    assert_eq!(
+        modes[0],
+        (Mode::Deploy, REASON_BACKUP_TIMER, 300),
+        "{modes:?}"
+    );
+    let flare = modes.iter().find(|m| m.0 == Mode::Flare).expect("flares");
+    assert_eq!(flare.1, REASON_TIME_TO_IMPACT);
+    // The altimeter (valid below 40 m) initialises the height 3.3 s before the
+    // ground; the speed, integrated from rest with a perfect IMU, starts off
+    // by the whole 12 m/s and converges in ~2 s: the flare comes later than
+    // with a baro (18 m = 1.5 s x 12 m/s) but well above the ground.
+    let h_flare_m = 600.0 - 12.0 * flare.2 as f64 * DT_S;
+    assert!(
+        (8.0..=18.0).contains(&h_flare_m),
+        "flare at {h_flare_m} m: {modes:?}"
+    );
 }
