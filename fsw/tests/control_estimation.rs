@@ -154,6 +154,9 @@ fn noisy_descent_errors(seed: u64) -> (f64, f64, f64, f64) {
 fn estimator_error_stays_inside_its_bounds_on_a_noisy_constant_descent() {
     for seed in [1, 2, 3] {
         let (rms_h, max_h, rms_v, max_v) = noisy_descent_errors(seed);
+        eprintln!(
+            "seed {seed}: height rms {rms_h:.3} max {max_h:.3} m, speed rms {rms_v:.3} max {max_v:.3} m/s"
+        );
         // Stated bounds: height RMS 0.3 m, max 1.0 m; speed RMS 0.3 m/s, max 1.0 m/s.
         assert!(
             rms_h < 0.3 && max_h < 1.0,
