@@ -249,9 +249,14 @@ impl Sequencer {
         };
     }
 
+    /// Time the rotor speed has been invalid in the current mode, s (a tach that
+    /// was invalid while the rotor was stowed counts from the mode's entry: it
+    /// needs its first counting window after deployment).
     fn tach_lost_s(&self, now_ns: u64) -> f64 {
-        self.tach_lost_since_ns
-            .map_or(0.0, |since| now_ns.saturating_sub(since) as f64 * 1e-9)
+        let entered_ns = self.mode_entered_ns.unwrap_or(0);
+        self.tach_lost_since_ns.map_or(0.0, |since| {
+            now_ns.saturating_sub(since.max(entered_ns)) as f64 * 1e-9
+        })
     }
 
     /// The exit out of ARMED this frame, if any.

@@ -332,3 +332,40 @@ fn never_deploys_twice_and_never_withdraws_the_request() {
     }
     assert_eq!(deploys, 1);
 }
+
+#[test]
+fn a_tach_invalid_while_stowed_counts_only_from_spin_up() {
+    // The real tachometer is invalid until the rotor is out and one counting
+    // window has passed: that must not send SPIN_UP straight to SAFE.
+    let mut seq = Sequencer::new(config());
+    let stowed = |t_ns, h| {
+        let mut i = input(t_ns, h, 20.0);
+        i.rotor_speed_radps = None;
+        i
+    };
+    assert_eq!(seq.step(&stowed(0, 600.0)), None);
+    expect(
+        seq.step(&stowed(S, 400.0)),
+        Mode::Armed,
+        Mode::Deploy,
+        REASON_DEPLOY_ALTITUDE,
+    );
+    let mut i = stowed(S + 10 * MS, 390.0);
+    i.deploy_switch_deployed = true;
+    expect(
+        seq.step(&i),
+        Mode::Deploy,
+        Mode::SpinUp,
+        REASON_DEPLOY_SWITCH,
+    );
+    let entered_ns = S + 10 * MS;
+    i.estimate.sim_time_ns = entered_ns + (TACH_LOSS_TIMEOUT_S * 1e9) as u64 - MS;
+    assert_eq!(seq.step(&i), None, "still within the time-out from SPIN_UP");
+    i.estimate.sim_time_ns = entered_ns + (TACH_LOSS_TIMEOUT_S * 1e9) as u64;
+    expect(
+        seq.step(&i),
+        Mode::SpinUp,
+        Mode::Safe,
+        REASON_SENSOR_INVALID,
+    );
+}
