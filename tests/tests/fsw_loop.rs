@@ -325,3 +325,25 @@ fn hold_policy_survives_a_killed_fsw_and_a_restarted_one_rejoins() {
         last[seq]
     );
 }
+
+#[test]
+fn an_fsw_that_fails_at_start_is_an_error_at_once_not_a_handshake_time_out() {
+    let out = fresh_dir("fsw-fails-at-start");
+    let start = Instant::now();
+    let output = run_sim(&sim_args(
+        &scenario("baseline"),
+        &out,
+        &["--fsw-cmd", "sh -c 'exit 5'"],
+    ));
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("ended before its handshake") && stderr.contains("exit status 5"),
+        "{stderr}"
+    );
+    assert!(
+        start.elapsed() < Duration::from_secs(5),
+        "{:?}",
+        start.elapsed()
+    );
+}

@@ -71,6 +71,11 @@ impl FswProcess {
         let _ = self.child.kill();
     }
 
+    /// The exit status if the child has ended (without waiting).
+    pub fn try_exit_status(&mut self) -> Option<ExitStatus> {
+        self.child.try_wait().ok().flatten()
+    }
+
     /// Waits up to `grace` for the child to exit on its own, then kills it; returns
     /// its exit status (None if it could not be read).
     pub fn finish(mut self, grace: Duration) -> Option<ExitStatus> {

@@ -253,6 +253,11 @@ impl LoopHooks for Hooks<'_> {
     fn stop_requested(&self) -> bool {
         self.stop.load(Ordering::Acquire)
     }
+
+    fn fsw_exit(&mut self) -> Option<String> {
+        let status = self.child.as_deref_mut()?.try_exit_status()?;
+        Some(format!("exit status {}", exit_status_code(status)))
+    }
 }
 
 impl ClosedLoop<'_> {

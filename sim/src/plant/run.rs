@@ -37,6 +37,12 @@ pub enum RunError {
     /// The FSW went away before its handshake.
     #[error("the FSW went away before its handshake")]
     FswGoneBeforeHandshake,
+    /// The FSW process ended before its handshake.
+    #[error("the FSW process ended before its handshake ({status}); see its messages above")]
+    FswExitedBeforeHandshake {
+        /// How it ended (exit code or signal).
+        status: String,
+    },
     /// The loop configuration is invalid (the message names the setting).
     #[error("closed-loop configuration: {0}")]
     Config(String),

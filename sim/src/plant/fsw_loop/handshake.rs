@@ -77,7 +77,7 @@ pub(super) fn await_fsw_handshake<L: PlantLink>(
     link: &mut L,
     ours: &Handshake,
     timeout: Duration,
-    hooks: &dyn LoopHooks,
+    hooks: &mut dyn LoopHooks,
 ) -> Result<HandshakeWait, RunError> {
     let deadline = Instant::now() + timeout;
     loop {
@@ -91,6 +91,9 @@ pub(super) fn await_fsw_handshake<L: PlantLink>(
         }
         if link.peer_status()? == PeerStatus::Gone {
             return Err(RunError::FswGoneBeforeHandshake);
+        }
+        if let Some(status) = hooks.fsw_exit() {
+            return Err(RunError::FswExitedBeforeHandshake { status });
         }
         if Instant::now() >= deadline {
             return Err(RunError::NoHandshake {

@@ -145,6 +145,12 @@ pub trait LoopHooks {
     fn stop_requested(&self) -> bool {
         false
     }
+    /// How the FSW process ended, once it has (the CLI polls its child); polled
+    /// while waiting for the handshake, so an FSW that fails at start is an
+    /// error at once instead of a handshake time-out.
+    fn fsw_exit(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// Hooks that do nothing (no process to kill, never stopped).
@@ -372,7 +378,7 @@ impl<'a, L: PlantLink> Loop<'a, L> {
         self.events.record(0.0, "start", &detail)?;
         self.link.send_handshake(&self.ours)?;
         let timeout = Duration::from_secs_f64(self.config.fsw.handshake_timeout_s);
-        match handshake::await_fsw_handshake(self.link, &self.ours, timeout, &*self.hooks) {
+        match handshake::await_fsw_handshake(self.link, &self.ours, timeout, &mut *self.hooks) {
             Ok(HandshakeWait::Accepted(theirs)) => self.note_handshake(*theirs, 0.0, "")?,
             Ok(HandshakeWait::Interrupted) => return self.stop(Outcome::Interrupted, None),
             Err(err) => {
