@@ -107,15 +107,17 @@ pub fn validate_command(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
-    const LIMITS: ActuatorLimits = ActuatorLimits {
+    /// Actuator range of the unit tests: +-0.3 rad.
+    pub(crate) const LIMITS: ActuatorLimits = ActuatorLimits {
         collective_min_rad: -0.3,
         collective_max_rad: 0.3,
     };
 
-    fn cmd(seq: u64, collective_rad: f64, deploy_request: u8) -> ActuatorCommand {
+    /// A command echoing `seq` (FSW mode 2).
+    pub(crate) fn cmd(seq: u64, collective_rad: f64, deploy_request: u8) -> ActuatorCommand {
         ActuatorCommand {
             echoed_sequence: seq,
             collective_cmd_rad: collective_rad,

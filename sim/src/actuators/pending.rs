@@ -61,23 +61,8 @@ impl PendingCommands {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actuators::command::{ActuatorLimits, validate_command};
-    use fsw_interface::ActuatorCommand;
-
-    const LIMITS: ActuatorLimits = ActuatorLimits {
-        collective_min_rad: -0.3,
-        collective_max_rad: 0.3,
-    };
-
-    fn cmd(seq: u64, collective_rad: f64, deploy_request: u8) -> ActuatorCommand {
-        ActuatorCommand {
-            echoed_sequence: seq,
-            collective_cmd_rad: collective_rad,
-            deploy_request,
-            fsw_mode: 2,
-            ..ActuatorCommand::default()
-        }
-    }
+    use crate::actuators::command::tests::{LIMITS, cmd};
+    use crate::actuators::command::validate_command;
 
     #[test]
     fn latency_rounds_up_to_whole_steps() {
