@@ -88,7 +88,7 @@ struct Args {
     #[arg(long, value_enum, default_value_t = WaitArg::Hybrid)]
     wait: WaitArg,
     /// Busy-poll budget of --wait hybrid, us.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = fsw_interface::WaitPolicy::DEFAULT_SPIN_US)]
     spin_us: u64,
     /// How long to wait for the plant's handshake, s.
     #[arg(long, default_value_t = 10.0)]

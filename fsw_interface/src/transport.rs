@@ -39,8 +39,14 @@ pub enum WaitPolicy {
 }
 
 impl WaitPolicy {
-    /// Default spin budget of [`WaitPolicy::Hybrid`].
-    pub const DEFAULT_SPIN: Duration = Duration::from_micros(50);
+    /// Default spin budget of [`WaitPolicy::Hybrid`], us. 200 us covers the
+    /// plant's compute between two frames in lockstep (10 steps of ~6 us on the
+    /// baseline), so neither side pays a kernel wake-up per frame: with 50 us
+    /// the FSW blocked every frame, the round trip was 16-20 us and shm cost
+    /// ~24 % more wall time than inproc; with 200 us, 2 us and parity.
+    pub const DEFAULT_SPIN_US: u64 = 200;
+    /// [`WaitPolicy::DEFAULT_SPIN_US`] as a duration.
+    pub const DEFAULT_SPIN: Duration = Duration::from_micros(Self::DEFAULT_SPIN_US);
 
     /// The default: [`WaitPolicy::Hybrid`] with [`WaitPolicy::DEFAULT_SPIN`].
     pub const fn default_hybrid() -> Self {

@@ -47,7 +47,7 @@ pub struct LatencyArgs {
     #[arg(long, value_enum, default_value_t = WaitArg::Hybrid)]
     pub wait: WaitArg,
     /// Spin budget of `--wait hybrid`, us.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = fsw_interface::WaitPolicy::DEFAULT_SPIN_US)]
     pub spin_us: u64,
     /// Print one JSON object instead of one line per figure.
     #[arg(long)]

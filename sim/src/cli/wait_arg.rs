@@ -22,7 +22,7 @@ pub struct WaitArgs {
     #[arg(long, value_enum, default_value = "hybrid")]
     pub wait: WaitKind,
     /// Busy-poll budget of `--wait hybrid`, us (0..=100000).
-    #[arg(long = "spin-us", default_value_t = 50)]
+    #[arg(long = "spin-us", default_value_t = fsw_interface::WaitPolicy::DEFAULT_SPIN_US)]
     pub spin_us: u64,
 }
 
