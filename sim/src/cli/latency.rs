@@ -10,9 +10,9 @@ use fsw_interface::WaitPolicy;
 use fsw_interface::latency::{ECHO_TIMEOUT, Transport, run_echo, run_ping_pong};
 use fsw_interface::shm::{ShmConfig, ShmFswLink};
 use fsw_interface::timing::Percentiles;
-use std::time::Duration;
 
 use crate::cli::UsageError;
+use crate::cli::wait_arg::WaitArgs;
 
 /// Transport of the benchmark.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,17 +21,6 @@ pub enum TransportArg {
     Shm,
     /// crossbeam channels, echo in a thread.
     Inproc,
-}
-
-/// Wait policy of both sides.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WaitArg {
-    /// Busy-poll.
-    Spin,
-    /// Block on the wake-up event at once.
-    Block,
-    /// Busy-poll for `--spin-us`, then block.
-    Hybrid,
 }
 
 /// Arguments of `sim latency`.
@@ -43,12 +32,9 @@ pub struct LatencyArgs {
     /// Transport.
     #[arg(long, value_enum, default_value_t = TransportArg::Shm)]
     pub transport: TransportArg,
-    /// Wait policy.
-    #[arg(long, value_enum, default_value_t = WaitArg::Hybrid)]
-    pub wait: WaitArg,
-    /// Spin budget of `--wait hybrid`, us.
-    #[arg(long, default_value_t = fsw_interface::WaitPolicy::DEFAULT_SPIN_US)]
-    pub spin_us: u64,
+    /// Wait policy of both sides.
+    #[command(flatten)]
+    pub wait: WaitArgs,
     /// Print one JSON object instead of one line per figure.
     #[arg(long)]
     pub json: bool,
@@ -62,7 +48,7 @@ pub struct LatencyArgs {
 
 /// Runs the benchmark (or the echo peer) and prints the figures.
 pub fn run(args: &LatencyArgs) -> anyhow::Result<()> {
-    let wait = wait_policy(args.wait, args.spin_us);
+    let wait = args.wait.policy()?;
     if args.echo {
         return run_echo_peer(args, wait);
     }
@@ -74,33 +60,13 @@ pub fn run(args: &LatencyArgs) -> anyhow::Result<()> {
     print_stats(&stats, args.json)
 }
 
-/// The [`WaitPolicy`] of `--wait` with a hybrid spin budget of `spin_us`.
-pub fn wait_policy(wait: WaitArg, spin_us: u64) -> WaitPolicy {
-    match wait {
-        WaitArg::Spin => WaitPolicy::Spin,
-        WaitArg::Block => WaitPolicy::Block,
-        WaitArg::Hybrid => WaitPolicy::Hybrid {
-            spin: Duration::from_micros(spin_us),
-        },
-    }
-}
-
-fn wait_name(wait: WaitArg) -> &'static str {
-    match wait {
-        WaitArg::Spin => "spin",
-        WaitArg::Block => "block",
-        WaitArg::Hybrid => "hybrid",
-    }
-}
-
 /// The shm transport with this executable as the echo peer of a fresh run id.
 fn shm_transport(args: &LatencyArgs) -> anyhow::Result<Transport> {
     let run_id = format!("lat-{}-{}", std::process::id(), unique_suffix());
     let exe = std::env::current_exe().context("locating the sim executable")?;
     let mut echo = std::process::Command::new(exe);
     echo.args(["latency", "--echo", "--run-id", &run_id])
-        .args(["--wait", wait_name(args.wait)])
-        .args(["--spin-us", &args.spin_us.to_string()]);
+        .args(args.wait.peer_args());
     Ok(Transport::Shm {
         run_id,
         echo: Box::new(echo),

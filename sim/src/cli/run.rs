@@ -133,7 +133,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         let config =
             LoopConfig::from_scenario(&scenario, run_id, loop_mode(args)?, mode_name(args));
         let closed = ClosedLoop { args, config, stop };
-        closed.run(plant, info, &out_dir, progress)?
+        closed.run(RunParts {
+            plant,
+            info,
+            out_dir: &out_dir,
+            progress,
+        })?
     };
     let summary_path = out_dir.join("summary.json");
     sim::telemetry::write_json(&summary_path, &summary).context("writing the summary")?;
@@ -228,6 +233,34 @@ fn install_stop_flag() -> anyhow::Result<Arc<AtomicBool>> {
 /// Grace time for the FSW to exit on its own after the end of the run.
 const FSW_EXIT_GRACE: Duration = Duration::from_secs(3);
 
+/// What one closed-loop run drives, whatever the transport.
+struct RunParts<'o, P> {
+    plant: Plant,
+    info: RunInfo,
+    out_dir: &'o std::path::Path,
+    progress: P,
+}
+
+impl<P: FnMut(&Progress)> RunParts<'_, P> {
+    /// Runs the loop over `link` to the end.
+    fn over<L: fsw_interface::PlantLink>(
+        self,
+        link: &mut L,
+        config: &LoopConfig,
+        hooks: &mut dyn LoopHooks,
+    ) -> Result<Summary, sim::plant::run::RunError> {
+        run_closed_loop(
+            self.plant,
+            link,
+            self.info,
+            config,
+            hooks,
+            self.out_dir,
+            self.progress,
+        )
+    }
+}
+
 struct ClosedLoop<'a> {
     args: &'a RunArgs,
     config: LoopConfig,
@@ -261,26 +294,14 @@ impl LoopHooks for Hooks<'_> {
 }
 
 impl ClosedLoop<'_> {
-    fn run(
-        self,
-        plant: Plant,
-        info: RunInfo,
-        out_dir: &std::path::Path,
-        progress: impl FnMut(&Progress),
-    ) -> anyhow::Result<Summary> {
+    fn run(self, run: RunParts<'_, impl FnMut(&Progress)>) -> anyhow::Result<Summary> {
         match self.args.transport {
-            Transport::Inproc => self.run_inproc(plant, info, out_dir, progress),
-            Transport::Shm => self.run_shm(plant, info, out_dir, progress),
+            Transport::Inproc => self.run_inproc(run),
+            Transport::Shm => self.run_shm(run),
         }
     }
 
-    fn run_inproc(
-        self,
-        plant: Plant,
-        info: RunInfo,
-        out_dir: &std::path::Path,
-        progress: impl FnMut(&Progress),
-    ) -> anyhow::Result<Summary> {
+    fn run_inproc(self, run: RunParts<'_, impl FnMut(&Progress)>) -> anyhow::Result<Summary> {
         let (mut link, fsw_link) = fsw_interface::inproc::link_pair(self.args.wait.policy()?);
         let fsw_stop = Arc::new(AtomicBool::new(false));
         let mut options = fsw::FswOptions::new(&self.config.run_id);
@@ -297,15 +318,7 @@ impl ClosedLoop<'_> {
             child: None,
             fsw_thread_stop: Some(&fsw_stop),
         };
-        let result = run_closed_loop(
-            plant,
-            &mut link,
-            info,
-            &self.config,
-            &mut hooks,
-            out_dir,
-            progress,
-        );
+        let result = run.over(&mut link, &self.config, &mut hooks);
         drop(link);
         fsw_stop.store(true, Ordering::Release);
         let fsw_result = thread.join();
@@ -321,13 +334,7 @@ impl ClosedLoop<'_> {
         Ok(summary)
     }
 
-    fn run_shm(
-        self,
-        plant: Plant,
-        info: RunInfo,
-        out_dir: &std::path::Path,
-        progress: impl FnMut(&Progress),
-    ) -> anyhow::Result<Summary> {
+    fn run_shm(self, run: RunParts<'_, impl FnMut(&Progress)>) -> anyhow::Result<Summary> {
         let run_id = self.config.run_id.clone();
         let shm_config = fsw_interface::shm::ShmConfig::new(&run_id, self.args.wait.policy()?);
         let mut link = fsw_interface::shm::ShmPlantLink::open(&shm_config)
@@ -338,15 +345,7 @@ impl ClosedLoop<'_> {
             child: child.as_mut(),
             fsw_thread_stop: None,
         };
-        let result = run_closed_loop(
-            plant,
-            &mut link,
-            info,
-            &self.config,
-            &mut hooks,
-            out_dir,
-            progress,
-        );
+        let result = run.over(&mut link, &self.config, &mut hooks);
         let (command, pid, status) = match child {
             Some(child) => {
                 let (line, pid) = (child.command_line.clone(), child.pid());
@@ -375,7 +374,7 @@ impl ClosedLoop<'_> {
                 );
                 Ok(None)
             }
-            _ => FswProcess::start_bundled(run_id, &self.args.wait.fsw_args()).map(Some),
+            _ => FswProcess::start_bundled(run_id, &self.args.wait.peer_args()).map(Some),
         }
     }
 }

@@ -47,8 +47,9 @@ impl WaitArgs {
         })
     }
 
-    /// The same options as arguments of the `fsw` binary.
-    pub fn fsw_args(&self) -> Vec<String> {
+    /// The same options as arguments of the peer process (`fsw`, or the
+    /// `sim latency` echo), which takes the same `--wait` and `--spin-us`.
+    pub fn peer_args(&self) -> Vec<String> {
         let wait = match self.wait {
             WaitKind::Spin => "spin",
             WaitKind::Block => "block",
