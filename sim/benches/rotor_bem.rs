@@ -5,8 +5,9 @@
 //!   R = 1 m rotor (hub radius 0.1 m, chord 0.1 m, twist 15 deg/m, root pitch -20 deg, the
 //!   built-in NACA 0012 table) at 17 radial stations with Prandtl tip and hub loss, in an
 //!   8 m/s axial flow at 300 rpm; one evaluation per iteration, the inflow state of the
-//!   previous one passed in (BEM solves each element from its own bracket scan, so warm and
-//!   cold states cost the same).
+//!   previous one passed in (each element's solve starts from its last phi).
+//! - `rotor_bem/ccblade_rotor_tip_hub_loss_cold`: the same from an empty state every time
+//!   (each element scans for its bracket, then Brent).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
@@ -49,6 +50,13 @@ fn bench_bem(c: &mut Criterion) {
     model.loads(&op, &mut state).unwrap();
     group.bench_function("ccblade_rotor_tip_hub_loss", |b| {
         b.iter(|| model.loads(black_box(&op), &mut state).unwrap())
+    });
+    group.bench_function("ccblade_rotor_tip_hub_loss_cold", |b| {
+        b.iter(|| {
+            model
+                .loads(black_box(&op), &mut InflowState::default())
+                .unwrap()
+        })
     });
     group.finish();
 }

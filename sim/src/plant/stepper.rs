@@ -203,7 +203,7 @@ impl Plant {
     /// of the inflow warm-start memory, so the trajectory is unchanged (used by
     /// the sensors).
     pub fn loads_now(&self) -> Result<ForceReport, PlantError> {
-        let mut inflow = self.inflow;
+        let mut inflow = self.inflow.clone();
         let (_, report) = derivative(&self.model, self.stage_inputs(), &self.state, &mut inflow)?;
         Ok(report)
     }
@@ -309,7 +309,7 @@ impl Plant {
     /// (release time and collective), on a copy of the inflow warm-start
     /// memory: the trajectory is unchanged. Used for the touchdown row.
     pub fn loads_at(&self, t_s: f64, state: &VehicleState) -> Result<ForceReport, PlantError> {
-        let mut inflow = self.inflow;
+        let mut inflow = self.inflow.clone();
         let inputs = StageInputs {
             t_s,
             ..self.stage_inputs()

@@ -2,7 +2,7 @@
 
 use super::bet::{AirConstants, ElementSolution, element_loads};
 use super::fast_math::{atan2_finite, wrap_once, wrap_pi};
-use super::inflow::bem::{BemElement, solve_bem_element};
+use super::inflow::bem::{BemElement, BemWarmStart, solve_bem_element_warm};
 use super::inflow::uniform::solve_uniform_loads;
 use super::inflow::{Inflow, InflowState};
 use super::kinematics::AzimuthKinematics;
@@ -408,7 +408,7 @@ impl RotorModel {
                 self.solve_uniform_inflow(op, state, general, samples)?
             }
             Inflow::Bem => {
-                let sums = self.integrate_bem(op, general, samples)?;
+                let sums = self.integrate_bem(op, general, &mut state.bem, samples)?;
                 let vi = if sums.area_weight > 0.0 {
                     sums.induced_area_weighted / sums.area_weight
                 } else {
@@ -627,10 +627,12 @@ impl RotorModel {
         &self,
         op: &RotorOperatingPoint,
         general: bool,
+        warm: &mut BemWarmStart,
         samples: Option<&mut Vec<ElementSample>>,
     ) -> Result<Sums, RotorError> {
         let air = op.air();
         let g = &self.geometry;
+        let mut solve = 0;
         let eval = |i: usize, psi_rad: f64, ut0: f64, up0: f64| {
             let el = BemElement {
                 section: &*self.sections[i],
@@ -643,7 +645,8 @@ impl RotorModel {
                 root_cutout_m: g.root_cutout_m,
                 tip_loss: self.tip_loss,
             };
-            solve_bem_element(&el, &air, ut0, up0)
+            solve += 1;
+            solve_bem_element_warm(&el, &air, ut0, up0, warm.element(solve - 1))
         };
         self.integrate_psi(op, general, eval, samples)
     }

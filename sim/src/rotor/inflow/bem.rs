@@ -30,12 +30,22 @@
 //!
 //! In forward flight the same solve is applied per element and azimuth with the local
 //! `U_p0`, `U_t0`; the skewed wake is ignored.
+//!
+//! Warm start ([`BemWarmStart`], carried between evaluations by the caller): in the windmill
+//! state each element starts from its last converged phi and the residual's slope there, and
+//! takes safeguarded secant steps (a step leaving the sign-change bracket, once one is known,
+//! or the first quadrant, is replaced by a bisection). It accepts a point once the next step
+//! would be below the cold solve's tolerance, so both agree to about 1e-12 rad. A guess
+//! outside the quadrant the cold solve searches first, or no convergence within
+//! [`WARM_MAX_EVALUATIONS`], falls back to the cold bracket scan, so the warm solve succeeds
+//! wherever the cold one does. Where the residual has several roots in that quadrant (not
+//! seen in the rotors tested), the warm solve follows the root it started near.
 
 use super::super::RotorError;
 use super::super::bet::{AirConstants, ElementSolution, element_loads};
-use super::super::fast_math::wrap_pi;
+use super::super::fast_math::{fast_atan2, wrap_pi};
 use super::super::roots::{Bracket, brent};
-use super::super::tip_loss::prandtl_loss_factor;
+use super::super::tip_loss::{prandtl_loss_factor, prandtl_loss_factor_sin};
 use crate::aero::SectionModel;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -69,12 +79,109 @@ const PHI_EPSILON_RAD: f64 = 1e-6;
 /// Subintervals per quadrant when searching the first bracket.
 const BRACKET_SUBDIVISIONS: usize = 8;
 
-/// Solves one element; returns the element solution and the number of residual evaluations.
+/// Residual evaluations a warm-started solve may spend before falling back to the cold scan.
+pub const WARM_MAX_EVALUATIONS: u32 = 10;
+/// Tolerance on phi of both solves, rad: the cold solve's Brent bracket narrows to it (plus
+/// 4 ulp), and the warm solve stops when its next step would be shorter.
+const PHI_TOLERANCE_RAD: f64 = 1e-12;
+/// Step of the probe that estimates the residual's slope when none is remembered, rad.
+const SLOPE_PROBE_RAD: f64 = 1e-6;
+
+/// Warm-start memory of one element: its last converged phi, the inductions there and the
+/// residual's slope there. The next solve starts from the phi those inductions give with the
+/// new velocities, `atan2((1 - a) U_p0, (1 + a') U_t0)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BemElementWarmStart {
+    /// Last converged inflow angle, rad (NaN: none yet).
+    pub phi_rad: f64,
+    /// Axial induction factor a at `phi_rad`.
+    pub axial_induction: f64,
+    /// Tangential induction factor a' at `phi_rad`.
+    pub tangential_induction: f64,
+    /// Secant estimate of d(residual)/d(phi) at `phi_rad`, s/(m rad) (0: unknown).
+    pub slope_spmprad: f64,
+}
+
+impl Default for BemElementWarmStart {
+    fn default() -> Self {
+        Self {
+            phi_rad: f64::NAN,
+            axial_induction: 0.0,
+            tangential_induction: 0.0,
+            slope_spmprad: 0.0,
+        }
+    }
+}
+
+impl BemElementWarmStart {
+    fn converged(state: &ElementSolution, slope_spmprad: f64) -> Self {
+        Self {
+            phi_rad: state.phi_rad,
+            axial_induction: state.axial_induction,
+            tangential_induction: state.tangential_induction,
+            slope_spmprad,
+        }
+    }
+
+    /// The starting phi for velocities `vy = U_t0`, `vx = U_p0` (NaN: none).
+    fn guess_rad(&self, vy: f64, vx: f64) -> f64 {
+        let predicted = fast_atan2(
+            (1.0 - self.axial_induction) * vx,
+            (1.0 + self.tangential_induction) * vy,
+        );
+        if self.phi_rad.is_nan() || predicted.is_nan() {
+            self.phi_rad
+        } else {
+            predicted
+        }
+    }
+}
+
+/// Warm-start memory of a BEM rotor: one entry per element solve of an evaluation, in the
+/// order the rotor solves them (azimuth-major). Owned by the caller, like the uniform
+/// inflow's state; an empty one gives the cold solve.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BemWarmStart {
+    elements: Vec<BemElementWarmStart>,
+}
+
+impl BemWarmStart {
+    /// The memory of element solve `index` (created empty if new).
+    pub fn element(&mut self, index: usize) -> &mut BemElementWarmStart {
+        if index >= self.elements.len() {
+            self.elements
+                .resize(index + 1, BemElementWarmStart::default());
+        }
+        &mut self.elements[index]
+    }
+}
+
+/// Solves one element cold; returns the element solution and the number of residual
+/// evaluations.
 pub fn solve_bem_element(
     el: &BemElement<'_>,
     air: &AirConstants,
     ut0_mps: f64,
     up0_mps: f64,
+) -> Result<(ElementSolution, u32), RotorError> {
+    solve_bem_element_warm(
+        el,
+        air,
+        ut0_mps,
+        up0_mps,
+        &mut BemElementWarmStart::default(),
+    )
+}
+
+/// Solves one element, in the windmill state from `warm` (see the module notes), and stores
+/// the converged phi there; returns the element solution and the number of residual
+/// evaluations.
+pub fn solve_bem_element_warm(
+    el: &BemElement<'_>,
+    air: &AirConstants,
+    ut0_mps: f64,
+    up0_mps: f64,
+    warm: &mut BemElementWarmStart,
 ) -> Result<(ElementSolution, u32), RotorError> {
     if loss_vanishes(el) {
         let mut s = element_loads(el.section, air, el.chord_m, el.theta_rad, ut0_mps, up0_mps);
@@ -95,7 +202,7 @@ pub fn solve_bem_element(
     if ut0_mps == 0.0 {
         return Ok((stopped_rotor(el, air, up0_mps), 1));
     }
-    solve_windmill_side(el, air, ut0_mps, up0_mps)
+    solve_windmill_side(el, air, ut0_mps, up0_mps, warm, PHI_TOLERANCE_RAD)
 }
 
 /// `element_loss(el, pi/2) == 0`: Prandtl's factor vanishes at every phi (the tip node, or the
@@ -148,7 +255,7 @@ struct Windmill<'a, 'b> {
 
 impl<'a, 'b> Windmill<'a, 'b> {
     fn new(el: &'a BemElement<'b>, air: &'a AirConstants, vy: f64, vx: f64) -> Self {
-        let w0 = vx.hypot(vy);
+        let w0 = (vx * vx + vy * vy).sqrt();
         Self {
             el,
             air,
@@ -173,7 +280,11 @@ fn windmill_residual(w: &Windmill<'_, '_>, phi: f64) -> (f64, ElementSolution) {
     let c = el.section.coefficients(alpha, reynolds);
     let cn = c.cl * cphi + c.cd * sphi;
     let ct = c.cl * sphi - c.cd * cphi;
-    let loss = element_loss(el, phi);
+    let loss = if el.tip_loss {
+        prandtl_loss_factor_sin(el.blades, el.radius_m, el.root_cutout_m, el.r_m, sphi)
+    } else {
+        1.0
+    };
     let sigma = local_solidity(el);
     let mut k = cn * sigma / (4.0 * loss * sphi * sphi);
     let kp = ct * sigma / (4.0 * loss * sphi * cphi);
@@ -209,23 +320,47 @@ fn windmill_residual(w: &Windmill<'_, '_>, phi: f64) -> (f64, ElementSolution) {
     (if residual.is_finite() { residual } else { 1.0 }, state)
 }
 
+/// The quadrants of phi in the order the cold solve searches them.
+fn quadrant_order(vy: f64) -> [(f64, f64); 4] {
+    let q1 = (PHI_EPSILON_RAD, FRAC_PI_2);
+    let q2 = (-FRAC_PI_2, -PHI_EPSILON_RAD);
+    let q3 = (FRAC_PI_2, PI - PHI_EPSILON_RAD);
+    let q4 = (-PI + PHI_EPSILON_RAD, -FRAC_PI_2);
+    if vy > 0.0 {
+        [q1, q2, q3, q4]
+    } else {
+        [q3, q4, q1, q2]
+    }
+}
+
 fn solve_windmill_side(
     el: &BemElement<'_>,
     air: &AirConstants,
     vy: f64,
     vx: f64,
+    warm: &mut BemElementWarmStart,
+    tol_phi_rad: f64,
 ) -> Result<(ElementSolution, u32), RotorError> {
-    let q1 = (PHI_EPSILON_RAD, FRAC_PI_2);
-    let q2 = (-FRAC_PI_2, -PHI_EPSILON_RAD);
-    let q3 = (FRAC_PI_2, PI - PHI_EPSILON_RAD);
-    let q4 = (-PI + PHI_EPSILON_RAD, -FRAC_PI_2);
-    let order = if vy > 0.0 {
-        [q1, q2, q3, q4]
-    } else {
-        [q3, q4, q1, q2]
-    };
+    let order = quadrant_order(vy);
     let wm = Windmill::new(el, air, vy, vx);
+    let (first_lo, first_hi) = order[0];
     let mut evaluations = 0u32;
+    let guess = warm.guess_rad(vy, vx);
+    if first_lo < guess && guess < first_hi {
+        let solve = warm_secant(
+            &wm,
+            first_lo,
+            first_hi,
+            guess,
+            warm.slope_spmprad,
+            tol_phi_rad,
+        );
+        evaluations = solve.evaluations;
+        if let Some((state, slope)) = solve.converged {
+            *warm = BemElementWarmStart::converged(&state, slope);
+            return Ok((state, evaluations));
+        }
+    }
     let mut f = |phi: f64| {
         evaluations += 1;
         windmill_residual(&wm, phi).0
@@ -236,21 +371,105 @@ fn solve_windmill_side(
             if let Some(root) = brent(
                 &mut f,
                 Bracket { a, b, fa, fb },
-                1e-12,
+                tol_phi_rad,
                 0.0,
                 MAX_EVALUATIONS,
             ) {
                 let (_, state) = windmill_residual(&wm, root.x);
+                *warm = BemElementWarmStart::converged(&state, 0.0);
                 return Ok((state, evaluations + 1));
             }
         }
     }
+    *warm = BemElementWarmStart::default();
     Err(RotorError::BemNotConverged {
         r_m: el.r_m,
         psi_rad: el.psi_rad,
         upflow_mps: vx,
         tangential_mps: vy,
     })
+}
+
+/// Outcome of a warm-started solve: the state and slope where it converged, if it did, and
+/// the residual evaluations it spent.
+struct WarmSolve {
+    converged: Option<(ElementSolution, f64)>,
+    evaluations: u32,
+}
+
+/// Safeguarded secant iteration in `(lo, hi)` from `guess` (inside), with the residual's
+/// slope `slope` there if known (not 0).
+fn warm_secant(
+    wm: &Windmill<'_, '_>,
+    lo: f64,
+    hi: f64,
+    guess: f64,
+    mut slope: f64,
+    tol_phi_rad: f64,
+) -> WarmSolve {
+    let mut x0 = guess;
+    let (mut f0, mut state0) = windmill_residual(wm, x0);
+    let mut evaluations = 1;
+    // Ends of a sign change seen so far: (x, f) with f < 0 and with f > 0.
+    let (mut negative, mut positive) = if f0 < 0.0 {
+        (Some(x0), None)
+    } else {
+        (None, Some(x0))
+    };
+    loop {
+        if f0 == 0.0 {
+            return WarmSolve {
+                converged: Some((state0, slope)),
+                evaluations,
+            };
+        }
+        let accept = 4.0 * f64::EPSILON * x0.abs() + tol_phi_rad;
+        let mut x1 = if slope.is_finite() && slope != 0.0 {
+            let step = -f0 / slope;
+            if step.abs() <= accept {
+                return WarmSolve {
+                    converged: Some((state0, slope)),
+                    evaluations,
+                };
+            }
+            x0 + step
+        } else if x0 + SLOPE_PROBE_RAD < hi {
+            x0 + SLOPE_PROBE_RAD
+        } else {
+            x0 - SLOPE_PROBE_RAD
+        };
+        if let (Some(a), Some(b)) = (negative, positive) {
+            if (a - b).abs() <= accept {
+                return WarmSolve {
+                    converged: Some((state0, slope)),
+                    evaluations,
+                };
+            }
+            if !(x1 > a.min(b) && x1 < a.max(b)) {
+                x1 = 0.5 * (a + b);
+            }
+        } else if x1 <= lo {
+            x1 = 0.5 * (x0 + lo);
+        } else if x1 >= hi {
+            x1 = 0.5 * (x0 + hi);
+        }
+        if evaluations >= WARM_MAX_EVALUATIONS || x1 == x0 {
+            return WarmSolve {
+                converged: None,
+                evaluations,
+            };
+        }
+        let (f1, state1) = windmill_residual(wm, x1);
+        evaluations += 1;
+        // Keep only the sign-change ends that still bracket: the newest point of each sign.
+        if f1 < 0.0 {
+            negative = Some(x1);
+        } else {
+            positive = Some(x1);
+        }
+        slope = (f1 - f0) / (x1 - x0);
+        (x0, f0, state0) = (x1, f1, state1);
+    }
 }
 
 /// First sign change scanning `[lo, hi]` in equal steps (from `hi` down when `backward`).
@@ -374,4 +593,170 @@ fn solve_propeller_side(
         upflow_mps: up0,
         tangential_mps: ut0,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::SectionModel;
+    use crate::rotor::{
+        BladeGeometry, Inflow, InflowState, RotorMesh, RotorModel, RotorOperatingPoint,
+    };
+    use nalgebra::Vector3;
+    use std::sync::Arc;
+
+    /// The `rotor_bem` bench's rotor: 2 blades, R = 1 m, hub 0.1 m, chord 0.1 m, twist
+    /// 15 deg/m, NACA 0012, 17 stations, tip and hub loss.
+    const STATIONS: usize = 17;
+    const TWIST_RAD_PER_M: f64 = 0.261_799_387_799_149_4; // 15 deg
+
+    fn section() -> Arc<dyn SectionModel> {
+        crate::aero::builtin("naca0012").expect("built-in airfoil")
+    }
+
+    fn air() -> AirConstants {
+        AirConstants {
+            half_density_kgpm3: 0.5 * 1.225,
+            density_over_viscosity_spm2: 1.225 / 1.81e-5,
+        }
+    }
+
+    fn element(section: &dyn SectionModel, i: usize, collective_rad: f64) -> BemElement<'_> {
+        let r_m = 0.1 + 0.9 * i as f64 / (STATIONS - 1) as f64;
+        BemElement {
+            section,
+            r_m,
+            psi_rad: 0.0,
+            chord_m: 0.1,
+            theta_rad: collective_rad + TWIST_RAD_PER_M * (r_m - 0.1),
+            blades: 2,
+            radius_m: 1.0,
+            root_cutout_m: 0.1,
+            tip_loss: true,
+        }
+    }
+
+    /// A descent sweep: axial speed 6 to 10 m/s and collective -22 to -18 deg together in
+    /// `steps` calls, at 300 rpm.
+    fn sweep(steps: usize) -> impl Iterator<Item = (f64, f64)> {
+        (0..steps).map(move |k| {
+            let t = k as f64 / (steps - 1) as f64;
+            let speed = 6.0 + 4.0 * t;
+            let collective = (-22.0 + 4.0 * t).to_radians();
+            (speed, collective)
+        })
+    }
+
+    const OMEGA_RADPS: f64 = 300.0 * PI / 30.0;
+
+    #[test]
+    fn the_warm_started_solve_matches_a_tight_cold_solve() {
+        let section = section();
+        let air = air();
+        let mut warm = vec![BemElementWarmStart::default(); STATIONS];
+        let mut checked = 0;
+        for (speed, collective) in sweep(400) {
+            for (i, memory) in warm.iter_mut().enumerate() {
+                let el = element(&*section, i, collective);
+                let ut0 = OMEGA_RADPS * el.r_m;
+                let (w, _) = solve_bem_element_warm(&el, &air, ut0, speed, memory).unwrap();
+                if loss_vanishes(&el) {
+                    continue;
+                }
+                let mut empty = BemElementWarmStart::default();
+                let (c, _) = solve_windmill_side(&el, &air, ut0, speed, &mut empty, 0.0).unwrap();
+                assert!(
+                    (w.phi_rad - c.phi_rad).abs() < 2e-12,
+                    "r {} V {speed}: phi {} vs {}",
+                    el.r_m,
+                    w.phi_rad,
+                    c.phi_rad
+                );
+                let scale = c.fn_npm.abs().max(c.ft_npm.abs());
+                assert!((w.fn_npm - c.fn_npm).abs() <= 1e-9 * scale, "{w:?} {c:?}");
+                assert!((w.ft_npm - c.ft_npm).abs() <= 1e-9 * scale, "{w:?} {c:?}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 400 * (STATIONS - 2));
+    }
+
+    /// Mean residual evaluations per element (warm, cold) over a sweep of `steps` calls.
+    fn mean_evaluations(steps: usize) -> (f64, f64) {
+        let section = section();
+        let air = air();
+        let mut warm = vec![BemElementWarmStart::default(); STATIONS];
+        let (mut warm_evaluations, mut cold_evaluations, mut solves) = (0u32, 0u32, 0u32);
+        for (step, (speed, collective)) in sweep(steps).enumerate() {
+            for (i, memory) in warm.iter_mut().enumerate() {
+                let el = element(&*section, i, collective);
+                if loss_vanishes(&el) {
+                    continue;
+                }
+                let ut0 = OMEGA_RADPS * el.r_m;
+                let (_, n) = solve_bem_element_warm(&el, &air, ut0, speed, memory).unwrap();
+                let (_, n_cold) = solve_bem_element(&el, &air, ut0, speed).unwrap();
+                if step > 0 {
+                    warm_evaluations += n;
+                    cold_evaluations += n_cold;
+                    solves += 1;
+                }
+            }
+        }
+        (
+            f64::from(warm_evaluations) / f64::from(solves),
+            f64::from(cold_evaluations) / f64::from(solves),
+        )
+    }
+
+    #[test]
+    fn the_warm_started_solve_needs_few_residual_evaluations() {
+        // 0.01 m/s and 0.01 deg a call, then 0.001 m/s and 0.001 deg (a closed loop at
+        // 1 kHz moves less than that between two RK4 stages).
+        let (coarse, cold) = mean_evaluations(400);
+        let (fine, _) = mean_evaluations(4000);
+        assert!(coarse <= 3.5, "warm {coarse} (cold {cold}) per element");
+        assert!(fine <= 3.1, "warm {fine} (cold {cold}) per element");
+        assert!(cold >= 10.0, "cold {cold} per element");
+    }
+
+    #[test]
+    fn a_rotor_carrying_its_state_gives_the_loads_of_fresh_states() {
+        let geometry = BladeGeometry {
+            blades: 2,
+            radius_m: 1.0,
+            root_cutout_m: 0.1,
+            chord_root_m: 0.1,
+            taper_ratio: 1.0,
+            twist_rad_per_m: TWIST_RAD_PER_M,
+        };
+        let mesh = RotorMesh {
+            elements: STATIONS,
+            azimuths: 1,
+        };
+        let model =
+            RotorModel::with_single_airfoil(geometry, mesh, Inflow::Bem, true, section()).unwrap();
+        let mut state = InflowState::default();
+        for (speed, collective) in sweep(400) {
+            let op = RotorOperatingPoint {
+                velocity_air_rotor_mps: Vector3::new(0.0, 0.0, -speed),
+                body_rates_rotor_radps: Vector3::zeros(),
+                rotor_speed_radps: OMEGA_RADPS,
+                collective_rad: collective,
+                density_kgpm3: 1.225,
+                viscosity_pas: 1.81e-5,
+            };
+            let warm = model.loads(&op, &mut state).unwrap();
+            let cold = model.loads(&op, &mut InflowState::default()).unwrap();
+            for (w, c) in [
+                (warm.thrust_n, cold.thrust_n),
+                (warm.torque_nm, cold.torque_nm),
+            ] {
+                assert!(
+                    (w - c).abs() <= 1e-9 * c.abs().max(1e-3),
+                    "{warm:?} {cold:?}"
+                );
+            }
+        }
+    }
 }

@@ -26,13 +26,15 @@ pub enum Inflow {
     PittPeters,
 }
 
-/// Warm-start memory of the uniform-inflow solve, owned by the caller and passed to every
-/// load evaluation (one per rotor). Other inflow models leave it untouched.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+/// Warm-start memory of the uniform-inflow and BEM solves, owned by the caller and passed to
+/// every load evaluation (one per rotor). Other inflow models leave it untouched.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct InflowState {
     /// Last converged uniform induced velocity, m/s (downward through the disc positive).
     pub induced_velocity_mps: f64,
     /// Last secant estimate of d(residual)/d(v_i), dimensionless (0 = unknown: a cold start
     /// takes the fixed-point step).
     pub residual_slope: f64,
+    /// Each BEM element's last converged inflow angle (see [`bem::BemWarmStart`]).
+    pub bem: bem::BemWarmStart,
 }
