@@ -5,6 +5,7 @@
 //! receipt, monotonic clock). Over shared memory the echo side is another
 //! process (the caller supplies its command line); in-process it is a thread.
 
+use crate::cpu::{CpuPair, pin_current_thread, pin_process};
 use crate::inproc;
 use crate::messages::{ROLE_FSW, ROLE_PLANT};
 use crate::shm::{ShmConfig, ShmPlantLink};
@@ -43,6 +44,9 @@ pub enum LatencyError {
     /// The echo process could not be started or failed.
     #[error("echo process: {0}")]
     EchoProcess(String),
+    /// A thread or process could not be pinned to its CPU.
+    #[error("{0}")]
+    Pinning(String),
     /// The number of frames is zero.
     #[error("at least one frame is needed")]
     NoFrames,
@@ -64,24 +68,44 @@ pub enum Transport {
 }
 
 /// Runs `frames` measured round trips (after [`WARMUP_FRAMES`]) waiting per
-/// `wait` on the plant side, and returns their percentiles (us).
+/// `wait` on the plant side, and returns their percentiles (us). With `cpus`
+/// the calling thread is pinned to `cpus.plant` (it stays pinned) and the echo
+/// thread or process to `cpus.fsw`.
 pub fn run_ping_pong(
     transport: Transport,
     wait: WaitPolicy,
     frames: u64,
+    cpus: Option<CpuPair>,
 ) -> Result<Percentiles, LatencyError> {
     if frames == 0 {
         return Err(LatencyError::NoFrames);
     }
+    if let Some(cpus) = cpus {
+        pin_current_thread(cpus.plant).map_err(|e| pin_error("plant", cpus.plant, e))?;
+    }
+    let echo_cpu = cpus.map(|c| c.fsw);
     match transport {
-        Transport::Inproc => run_inproc(wait, frames),
-        Transport::Shm { run_id, echo } => run_shm(&run_id, *echo, wait, frames),
+        Transport::Inproc => run_inproc(wait, frames, echo_cpu),
+        Transport::Shm { run_id, echo } => run_shm(&run_id, *echo, wait, frames, echo_cpu),
     }
 }
 
-fn run_inproc(wait: WaitPolicy, frames: u64) -> Result<Percentiles, LatencyError> {
+fn pin_error(who: &str, cpu: usize, e: std::io::Error) -> LatencyError {
+    LatencyError::Pinning(format!("pinning the {who} to CPU {cpu}: {e}"))
+}
+
+fn run_inproc(
+    wait: WaitPolicy,
+    frames: u64,
+    echo_cpu: Option<usize>,
+) -> Result<Percentiles, LatencyError> {
     let (mut plant, mut fsw) = inproc::link_pair(wait);
-    let echo = std::thread::spawn(move || run_echo(&mut fsw, ECHO_TIMEOUT));
+    let echo = std::thread::spawn(move || {
+        if let Some(cpu) = echo_cpu {
+            pin_current_thread(cpu).map_err(|e| pin_error("echo thread", cpu, e))?;
+        }
+        run_echo(&mut fsw, ECHO_TIMEOUT)
+    });
     let result = connect_and_measure(&mut plant, "inproc", frames);
     drop(plant);
     let echoed = echo
@@ -97,11 +121,19 @@ fn run_shm(
     mut echo: Command,
     wait: WaitPolicy,
     frames: u64,
+    echo_cpu: Option<usize>,
 ) -> Result<Percentiles, LatencyError> {
     let mut plant = ShmPlantLink::open(&ShmConfig::new(run_id, wait))?;
     let mut child = echo
         .spawn()
         .map_err(|e| LatencyError::EchoProcess(format!("cannot start: {e}")))?;
+    if let Some(cpu) = echo_cpu
+        && let Err(e) = pin_process(child.id(), cpu)
+    {
+        let _ = child.kill();
+        let _ = child.wait();
+        return Err(pin_error("echo process", cpu, e));
+    }
     let result = connect_and_measure(&mut plant, run_id, frames);
     let exit = reap_echo(&mut child, ECHO_TIMEOUT);
     drop(plant);
@@ -259,7 +291,7 @@ mod tests {
 
     #[test]
     fn inproc_ping_pong_counts_every_frame() {
-        let p = run_ping_pong(Transport::Inproc, WaitPolicy::default(), 500).unwrap();
+        let p = run_ping_pong(Transport::Inproc, WaitPolicy::default(), 500, None).unwrap();
         assert_eq!(p.count, 500);
         assert!(p.p50 > 0.0 && p.p50 <= p.p99 && p.p99 <= p.max, "{p:?}");
     }
@@ -267,7 +299,7 @@ mod tests {
     #[test]
     fn zero_frames_is_an_error() {
         assert!(matches!(
-            run_ping_pong(Transport::Inproc, WaitPolicy::Spin, 0),
+            run_ping_pong(Transport::Inproc, WaitPolicy::Spin, 0, None),
             Err(LatencyError::NoFrames)
         ));
     }

@@ -4,9 +4,10 @@
 //! message types ([`messages`]), the handshake check ([`handshake`]), the
 //! per-run service names ([`service`]), the link traits ([`transport`]) with
 //! their shared-memory ([`shm`]) and in-process ([`inproc`]) implementations,
-//! and latency statistics ([`timing`]). The C layout of every message is in
+//! latency statistics ([`timing`]) and CPU placement ([`cpu`]). The C layout of every message is in
 //! `include/fsw_interface.h` (see [`C_HEADER`]); a test keeps the two identical.
 
+pub mod cpu;
 pub mod handshake;
 pub mod inproc;
 pub mod latency;

@@ -7,6 +7,7 @@
 
 use anyhow::Context;
 use fsw_interface::WaitPolicy;
+use fsw_interface::cpu::CpuPair;
 use fsw_interface::latency::{ECHO_TIMEOUT, Transport, run_echo, run_ping_pong};
 use fsw_interface::shm::{ShmConfig, ShmFswLink};
 use fsw_interface::timing::Percentiles;
@@ -40,6 +41,11 @@ pub struct LatencyArgs {
     /// Wait policy of both sides.
     #[command(flatten)]
     pub wait: WaitArgs,
+    /// CPUs of the plant side and of the echo, `PLANT,ECHO` (default: the
+    /// first two CPUs this process may run on, when there are two; `any`: no
+    /// pinning, the scheduler places both).
+    #[arg(long, value_name = "PLANT,ECHO|any")]
+    pub cpus: Option<String>,
     /// Print one JSON object instead of one line per figure.
     #[arg(long)]
     pub json: bool,
@@ -61,7 +67,12 @@ pub fn run(args: &LatencyArgs) -> anyhow::Result<()> {
         TransportArg::Inproc => Transport::Inproc,
         TransportArg::Shm => shm_transport(args)?,
     };
-    let stats = run_ping_pong(transport, wait, args.frames).context("latency benchmark")?;
+    let cpus = match args.cpus.as_deref() {
+        None => CpuPair::first_two_allowed(),
+        Some("any") => None,
+        Some(text) => Some(CpuPair::parse("--cpus", text).map_err(UsageError)?),
+    };
+    let stats = run_ping_pong(transport, wait, args.frames, cpus).context("latency benchmark")?;
     print_stats(&stats, args.json)
 }
 

@@ -6,10 +6,11 @@ use super::UsageError;
 use super::int_arg::u64_in;
 use super::wait_arg::WaitArgs;
 use anyhow::Context;
+use fsw_interface::cpu::CpuPair;
 use sim::plant::summary::{Outcome, Summary};
 use sim::runner::{
-    FswOutput, FswSource, LoopMode, MAX_REALTIME_FACTOR, Progress, Recording, RunObserver,
-    RunOptions,
+    FswOutput, FswSource, LoopMode, MAX_REALTIME_FACTOR, Placement, Progress, Recording,
+    RunObserver, RunOptions,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -61,6 +62,14 @@ pub struct RunArgs {
     #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1.0",
           allow_negative_numbers = true)]
     pub realtime: Option<f64>,
+    /// Pin the plant thread and the FSW (child process or thread) to these CPUs
+    /// (two numbers from the CPUs this process may run on, e.g. `0,1`).
+    #[arg(long, value_name = "PLANT,FSW")]
+    pub cpus: Option<String>,
+    /// With --realtime: ask for SCHED_FIFO for the plant and the FSW and lock
+    /// the plant's memory (mlockall); a one-line note says what is not permitted.
+    #[arg(long = "rt-sched")]
+    pub rt_sched: bool,
     /// Run id naming the shared-memory services (default: a fresh unique id).
     #[arg(long = "run-id")]
     pub run_id: Option<String>,
@@ -157,6 +166,15 @@ fn run_options(args: &RunArgs) -> anyhow::Result<RunOptions> {
             FswOutput::Inherit
         },
         observer: Arc::new(CliObserver { quiet: args.quiet }),
+        placement: Placement {
+            cpus: args
+                .cpus
+                .as_deref()
+                .map(|text| CpuPair::parse("--cpus", text))
+                .transpose()
+                .map_err(UsageError)?,
+            realtime_scheduling: args.rt_sched,
+        },
         ..RunOptions::default()
     })
 }
@@ -209,9 +227,18 @@ fn check_flag_combination(args: &RunArgs) -> Result<(), UsageError> {
                 .to_string(),
         ));
     }
-    if args.fsw == FswMode::None && (args.realtime.is_some() || args.run_id.is_some()) {
+    if args.fsw == FswMode::None
+        && (args.realtime.is_some() || args.run_id.is_some() || args.cpus.is_some())
+    {
         return Err(UsageError(
-            "--realtime and --run-id need a flight software; not with --fsw none".to_string(),
+            "--realtime, --run-id and --cpus need a flight software; not with --fsw none"
+                .to_string(),
+        ));
+    }
+    if args.rt_sched && args.realtime.is_none() {
+        return Err(UsageError(
+            "--rt-sched sets real-time scheduling for a --realtime run; give --realtime too"
+                .to_string(),
         ));
     }
     Ok(())
@@ -272,5 +299,9 @@ impl RunObserver for CliObserver {
 
     fn fsw_thread_error(&self, message: &str) {
         eprintln!("fsw thread: {message}");
+    }
+
+    fn notice(&self, message: &str) {
+        eprintln!("{message}");
     }
 }

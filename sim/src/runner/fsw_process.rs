@@ -2,6 +2,7 @@
 //! with the run id, and ending it (wait with a time-out, then kill).
 
 use super::error::RunError;
+use super::options::Placement;
 use fsw_interface::WaitPolicy;
 use std::path::PathBuf;
 use std::process::{Child, Command, ExitStatus, Stdio};
@@ -81,6 +82,7 @@ pub struct FswProcess {
     command: FswCommand,
     run_id: String,
     output: FswOutput,
+    placement: Placement,
     /// The command line, as started (program and arguments, shell-quoted).
     pub command_line: String,
 }
@@ -113,8 +115,16 @@ impl FswProcess {
             command,
             run_id: run_id.to_string(),
             output,
+            placement: Placement::default(),
             command_line,
         })
+    }
+
+    /// Pins the process and sets its scheduling per `placement`, now and after
+    /// every [`Self::restart`]; returns what was not permitted.
+    pub fn place(&mut self, placement: Placement) -> Vec<String> {
+        self.placement = placement;
+        super::placement::place_fsw_process(&placement, self.pid())
     }
 
     /// Starts the same command again, after ending this process (SIGKILL if
@@ -122,7 +132,10 @@ impl FswProcess {
     pub fn restart(&mut self) -> Result<(), RunError> {
         self.kill();
         let _ = self.child.wait();
+        let placement = self.placement;
         *self = Self::start(self.command.clone(), &self.run_id, self.output)?;
+        // Its notices were given at the first start.
+        let _ = self.place(placement);
         Ok(())
     }
 

@@ -27,6 +27,7 @@ pub mod hooks;
 mod log_schedule;
 mod open_loop;
 pub mod options;
+mod placement;
 pub mod recorder;
 mod stats;
 
@@ -35,7 +36,7 @@ pub use closed_loop::{LoopMode, MAX_REALTIME_FACTOR, WAIT_SLICE};
 pub use error::RunError;
 pub use fsw_process::{FswCommand, FswOutput, FswProcess, new_run_id};
 pub use hooks::{CommandFate, FswControl, NoHooks, StepHooks};
-pub use options::{FswSource, Recording, RunObserver, RunOptions, Unobserved};
+pub use options::{FswSource, Placement, Recording, RunObserver, RunOptions, Unobserved};
 pub use recorder::{FilesRecorder, MemoryRecorder, Recorded, Recorder, SummaryRecorder};
 
 use crate::plant::summary::Summary;
@@ -154,6 +155,9 @@ pub fn run_over_link<L: PlantLink>(
     let run_id = resolve_run_id(options)?;
     let config = loop_config(scenario, options, run_id.clone());
     let prepared = closed_loop::prepare(plant, &config)?;
+    for notice in placement::place_plant(&options.placement) {
+        options.observer.notice(&notice);
+    }
     let mut output = Output::Builtin(options.recording.clone());
     let mut made = output.make(true)?;
     let io = LoopIo {
@@ -298,6 +302,9 @@ fn run_into(
     let run_id = resolve_run_id(options)?;
     let config = loop_config(scenario, options, run_id.clone());
     let prepared = closed_loop::prepare(plant, &config)?;
+    for notice in placement::place_plant(&options.placement) {
+        options.observer.notice(&notice);
+    }
     let fsw_command = match &options.fsw {
         FswSource::Command(line) => Some(FswCommand::parse(line, &run_id)?),
         FswSource::Bundled => Some(FswCommand::bundled(
@@ -367,9 +374,14 @@ fn run_inproc<'o>(
     let fsw_stop = Arc::new(AtomicBool::new(false));
     let mut fsw_options = fsw::FswOptions::new(&parts.config.run_id);
     fsw_options.stop = Arc::clone(&fsw_stop);
+    let placement = options.placement;
+    let observer = Arc::clone(&options.observer);
     let thread = std::thread::Builder::new()
         .name("fsw".to_string())
         .spawn(move || {
+            for notice in placement::place_fsw_thread(&placement) {
+                observer.notice(&notice);
+            }
             let mut fsw_link = fsw_link;
             fsw::run_flight_software(&mut fsw_link, &fsw_options)
         })
@@ -421,6 +433,11 @@ fn run_shm<'o>(
     let mut child = command
         .map(|c| FswProcess::start(c, run_id, options.fsw_output))
         .transpose()?;
+    if let Some(child) = child.as_mut() {
+        for notice in child.place(options.placement) {
+            options.observer.notice(&notice);
+        }
+    }
     if child.is_none() {
         let timeout_s = parts.config.fsw.handshake_timeout_s;
         options.observer.waiting_for_external_fsw(run_id, timeout_s);

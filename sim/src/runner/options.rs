@@ -6,6 +6,7 @@ use super::closed_loop::LoopMode;
 use super::fsw_process::FswOutput;
 use crate::plant::summary::FswSourceName;
 use fsw_interface::WaitPolicy;
+use fsw_interface::cpu::CpuPair;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -60,6 +61,19 @@ pub enum Recording {
     Memory,
 }
 
+/// CPU placement and scheduling of a closed-loop run (`sim run --cpus`,
+/// `--rt-sched`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Placement {
+    /// Pin the plant thread and the FSW (child process or thread) to these
+    /// CPUs; an external FSW is not pinned. None: the scheduler places them.
+    pub cpus: Option<CpuPair>,
+    /// Ask for `SCHED_FIFO` for the plant thread and the FSW, and lock the
+    /// plant's memory (`mlockall`); what is not permitted is reported through
+    /// [`RunObserver::notice`] and the run goes on.
+    pub realtime_scheduling: bool,
+}
+
 /// Hears about a run while it goes (from the thread running it).
 pub trait RunObserver: Send + Sync {
     /// About once per wall-clock second.
@@ -72,6 +86,10 @@ pub trait RunObserver: Send + Sync {
     }
     /// The in-process FSW thread ended with an error (the run goes on to its end).
     fn fsw_thread_error(&self, message: &str) {
+        let _ = message;
+    }
+    /// A one-line notice (e.g. real-time scheduling not permitted); the run goes on.
+    fn notice(&self, message: &str) {
         let _ = message;
     }
 }
@@ -106,6 +124,8 @@ pub struct RunOptions {
     pub clock: Arc<dyn Clock>,
     /// Hears progress and notices.
     pub observer: Arc<dyn RunObserver>,
+    /// CPU placement and scheduling of the plant and the FSW (closed loop only).
+    pub placement: Placement,
 }
 
 impl Default for RunOptions {
@@ -120,6 +140,7 @@ impl Default for RunOptions {
             stop: None,
             clock: Arc::new(SystemClock),
             observer: Arc::new(Unobserved),
+            placement: Placement::default(),
         }
     }
 }
@@ -134,6 +155,7 @@ impl std::fmt::Debug for RunOptions {
             .field("recording", &self.recording)
             .field("fsw_output", &self.fsw_output)
             .field("clock", &self.clock)
+            .field("placement", &self.placement)
             .finish_non_exhaustive()
     }
 }

@@ -41,6 +41,14 @@ impl FrameTracker {
         self.frames
     }
 
+    /// True when the newest frame, still unanswered, was published less than
+    /// `window_ns` before `now_wall_ns`.
+    pub(super) fn awaiting_answer(&self, now_wall_ns: u64, window_ns: u64) -> bool {
+        self.outstanding
+            .back()
+            .is_some_and(|r| now_wall_ns.saturating_sub(r.publish_wall_ns) < window_ns)
+    }
+
     /// Notes frame `seq` published at wall `publish_wall_ns`.
     pub(super) fn published(
         &mut self,

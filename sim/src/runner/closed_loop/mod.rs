@@ -75,6 +75,10 @@ use fsw_interface::transport::monotonic_now_ns;
 use fsw_interface::{Handshake, PeerStatus, PlantLink};
 use handshake::{HandshakeWait, LoopRates};
 use pacing::Pacer;
+
+/// Real time: how long after publishing a frame the plant polls for its
+/// answer instead of sleeping between steps, ns.
+const ANSWER_POLL_WINDOW_NS: u64 = 2_000_000;
 use stale::StaleWatch;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -699,7 +703,17 @@ impl<'a, L: PlantLink> Loop<'a, L> {
             if self.connected {
                 self.poll_commands(k)?;
             }
-            Pacer::pause(remaining);
+            // While an answer is due, poll instead of sleeping, so that its
+            // receive stamp (the round trip) is not rounded up to the slot.
+            let awaiting = self.connected
+                && self
+                    .frames
+                    .awaiting_answer(monotonic_now_ns(), ANSWER_POLL_WINDOW_NS);
+            if awaiting {
+                std::hint::spin_loop();
+            } else {
+                pacer.pause(remaining);
+            }
         }
         Ok(())
     }

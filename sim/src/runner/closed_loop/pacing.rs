@@ -11,26 +11,43 @@
 //! The sleep ends at an absolute time, so the time spent between reading the
 //! clock and entering the sleep (or a signal that interrupts it) does not push
 //! the wake-up later.
+//!
+//! Under `SCHED_FIFO` (`sim run --rt-sched`) a wake-up preempts every normal
+//! task at once and has no timer slack, so the spin shrinks to
+//! [`SPIN_BEFORE_SLOT_FIFO`]. It must: a real-time thread that never sleeps is
+//! throttled by the kernel for 50 ms of every second (`sched_rt_runtime_us`
+//! 950000 of 1000000), 5 % of the slots.
 
 use rustix::thread::{ClockId, Timespec, clock_nanosleep_absolute};
 use std::time::{Duration, Instant};
 
 /// Spin (instead of sleeping) for the last part of a wait.
 pub(super) const SPIN_BEFORE_SLOT: Duration = Duration::from_millis(1);
+/// [`SPIN_BEFORE_SLOT`] for a plant thread under `SCHED_FIFO`.
+pub(super) const SPIN_BEFORE_SLOT_FIFO: Duration = Duration::from_micros(150);
 
 /// Slots of one plant step each, `dt / factor` of wall time long.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Pacer {
     start: Instant,
     slot_s: f64,
+    spin: Duration,
 }
 
 impl Pacer {
-    /// Slots of `dt_s / factor` from now on.
+    /// Slots of `dt_s / factor` from now on, spinning through the last
+    /// [`SPIN_BEFORE_SLOT`] of each wait ([`SPIN_BEFORE_SLOT_FIFO`] when the
+    /// calling thread runs under `SCHED_FIFO`).
     pub(super) fn start(dt_s: f64, factor: f64) -> Self {
+        let spin = if fsw_interface::cpu::current_thread_is_fifo() {
+            SPIN_BEFORE_SLOT_FIFO
+        } else {
+            SPIN_BEFORE_SLOT
+        };
         Self {
             start: Instant::now(),
             slot_s: dt_s / factor,
+            spin,
         }
     }
 
@@ -46,10 +63,10 @@ impl Pacer {
     }
 
     /// One pause of a wait with `remaining` left: a sleep to the absolute time
-    /// [`SPIN_BEFORE_SLOT`] before its end, or a spin-loop hint in that last part.
-    pub(super) fn pause(remaining: Duration) {
-        if remaining > SPIN_BEFORE_SLOT {
-            sleep_until(absolute_monotonic(remaining - SPIN_BEFORE_SLOT));
+    /// the spin margin before its end, or a spin-loop hint in that last part.
+    pub(super) fn pause(&self, remaining: Duration) {
+        if remaining > self.spin {
+            sleep_until(absolute_monotonic(remaining - self.spin));
         } else {
             std::hint::spin_loop();
         }
@@ -86,12 +103,14 @@ mod tests {
 
     #[test]
     fn a_pause_never_sleeps_past_the_spin_margin() {
+        let pacer = Pacer::start(1e-3, 1.0);
+        assert_eq!(pacer.spin, SPIN_BEFORE_SLOT);
         let t0 = Instant::now();
-        Pacer::pause(Duration::from_millis(3));
+        pacer.pause(Duration::from_millis(3));
         let slept = t0.elapsed();
         assert!(slept >= Duration::from_millis(2), "{slept:?}");
         let t1 = Instant::now();
-        Pacer::pause(Duration::from_micros(500));
+        pacer.pause(Duration::from_micros(500));
         assert!(t1.elapsed() < Duration::from_millis(500));
     }
 
