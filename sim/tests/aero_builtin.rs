@@ -1,14 +1,16 @@
 //! The built-in sections are their closed-form models tabulated on a fine
 //! alpha grid: the table must reproduce the model between the nodes.
+//! `naca0012_aerodas` is AERODAS with the reverse-flow lift model.
 
 use sim::aero::{
-    Aerodas, NACA0012_PARAMS, SectionModel, TABULATION_STEP_DEG, builtin, builtin_names,
+    Aerodas, AerodasReverseFlow, NACA0012_PARAMS, SectionModel, TABULATION_STEP_DEG, builtin,
+    builtin_names,
 };
 
 #[test]
 fn tabulated_naca0012_matches_closed_form_between_nodes() {
     let table = builtin("naca0012_aerodas").expect("built-in exists");
-    let model = Aerodas::new(NACA0012_PARAMS).unwrap();
+    let model = AerodasReverseFlow::new(Aerodas::new(NACA0012_PARAMS).unwrap()).unwrap();
     let mut worst_cl: f64 = 0.0;
     let mut worst_cd: f64 = 0.0;
     let mut worst_at = 0.0;
@@ -27,7 +29,9 @@ fn tabulated_naca0012_matches_closed_form_between_nodes() {
         worst_cd = worst_cd.max((a.cd - b.cd).abs());
     }
     // Where CL = max(CL1, CL2) switches branch (about 23 deg) the closed form
-    // has a corner: its slope jumps by about 0.3 per deg, and linear
+    // has a corner (its reflection near 156 deg lies inside the reverse-flow
+    // model, which has a continuous slope): the slope jumps by about 0.3 per
+    // deg, and linear
     // interpolation on a grid of step h cuts such a corner by at most
     // jump * h / 4. Elsewhere the error is second order, far smaller.
     let corner_bound = 0.31 * TABULATION_STEP_DEG / 4.0;

@@ -254,27 +254,32 @@ fn tables_on_different_alpha_grids_use_the_general_path_with_the_same_rule() {
 /// section exceeds it, in forward or in reverse flow.
 const THIN_AIRFOIL_SLOPE_PER_DEG: f64 = 2.0 * PI * PI / 180.0;
 
-/// The post-stall and reverse-flow bounds of every generated built-in table, at
-/// every Re (tools/polars/README.md): within 20 deg of +-180 no lift slope above
-/// the thin-airfoil 2 pi / rad, a mean slope from 180 to the stall of 0.05 to
-/// 0.10 per deg (Sheldahl & Klimas, SAND80-2114, 1981: 0.07-0.09 on symmetric
-/// NACA sections), and a reverse-flow stall 8 to 10 deg from 180 on each side
-/// after which |cl| falls by at least a tenth; between 30 and 160 deg of |alpha|
-/// no step above 0.1 per deg; cd at 90 deg the AERODAS flat-plate value
-/// CD2max = G1(t/c) G2(AR 15) (eq. 10, AR 15 as the generator), the highest drag. The one
-/// built-in that is not a generated table, `naca0012_aerodas`, is Spera's
-/// AERODAS closed form as published (its reverse flow mirrors the pre-stall
-/// curve) and stays so for comparison.
+/// Sampling step of the bounds test, deg: finer than every table's grid (0.5
+/// deg near 180 for the generated tables, 0.1 deg for the closed form), so
+/// each segment of every table contains whole sample intervals and a step
+/// cannot hide between samples.
+const SAMPLE_STEP_DEG: f64 = 0.05;
+
+/// The post-stall and reverse-flow bounds of every built-in section, the
+/// closed form `naca0012_aerodas` included, at every Re its table holds
+/// (tools/polars/README.md), sampled every [`SAMPLE_STEP_DEG`]: within 20 deg
+/// of +-180 no lift slope above the thin-airfoil 2 pi / rad, a mean slope from
+/// 180 to the stall of 0.05 to 0.10 per deg (Sheldahl & Klimas, SAND80-2114,
+/// 1981: 0.07-0.09 on symmetric NACA sections), and a reverse-flow stall 8 to
+/// 10 deg from 180 on each side after which |cl| falls by at least a tenth;
+/// between 30 and 160 deg of |alpha| no step above 0.1 per deg; cd at 90 deg
+/// the AERODAS flat-plate value CD2max = G1(t/c) G2(AR 15) (eq. 10, AR 15 as
+/// the generator and the closed form), the highest drag. A section without Re
+/// dependence gives the same values at the ends of the database's range.
 #[test]
-fn every_builtin_table_meets_the_reverse_flow_and_post_stall_bounds() {
-    let generated: Vec<&str> = builtin_names()
-        .iter()
-        .copied()
-        .filter(|n| *n != "naca0012_aerodas")
-        .collect();
-    assert_eq!(generated.len(), DATABASE.len());
+fn every_builtin_section_meets_the_reverse_flow_and_post_stall_bounds() {
     let infos = builtin_info();
-    for name in generated {
+    assert_eq!(builtin_names().len(), DATABASE.len() + 1);
+    let steps = (360.0 / SAMPLE_STEP_DEG).round() as usize;
+    let alphas: Vec<f64> = (0..=steps)
+        .map(|k| -180.0 + k as f64 * SAMPLE_STEP_DEG)
+        .collect();
+    for &name in builtin_names() {
         let tc = infos
             .iter()
             .find(|i| i.name == name)
@@ -289,20 +294,29 @@ fn every_builtin_table_meets_the_reverse_flow_and_post_stall_bounds() {
         .unwrap()
         .coefficients_deg(90.0)
         .cd;
-        let rows = rows(name);
-        let res: Vec<f64> = rows.iter().map(|r| r.0).fold(Vec::new(), |mut v, re| {
-            if v.last() != Some(&re) {
-                v.push(re);
+        let table = builtin_table(name).unwrap();
+        let res = table.reynolds_numbers();
+        if table.reynolds_range().is_none() {
+            assert_eq!(res.len(), 1, "{name}");
+            for a in [1.0_f64, 100.0, 171.0, -160.0] {
+                let a = a.to_radians();
+                assert_eq!(table.coefficients(a, 1e3), table.coefficients(a, 1e7));
             }
-            v
-        });
+        } else {
+            assert_eq!(res.len(), 13, "{name}");
+        }
         for re in res {
-            let nodes: Vec<(f64, f64, f64)> = rows
+            let nodes: Vec<(f64, f64, f64)> = alphas
                 .iter()
-                .filter(|r| r.0 == re)
-                .map(|r| (r.1, r.2, r.3))
+                .map(|&a| {
+                    let c = table.coefficients(a.to_radians(), re);
+                    (a, c.cl, c.cd)
+                })
                 .collect();
-            let at = |a: f64| nodes.iter().find(|n| n.0 == a).unwrap();
+            let at = |a: f64| {
+                let k = ((a + 180.0) / SAMPLE_STEP_DEG).round() as usize;
+                nodes[k]
+            };
             for w in nodes.windows(2) {
                 let (a0, a1) = (w[0].0, w[1].0);
                 let slope = (w[1].1 - w[0].1).abs() / (a1 - a0);
@@ -315,10 +329,9 @@ fn every_builtin_table_meets_the_reverse_flow_and_post_stall_bounds() {
             }
             // Stall on the alpha > 0 side: the least cl; on alpha < 0: the largest.
             for side in [1.0, -1.0] {
-                let range: Vec<&(f64, f64, f64)> =
-                    nodes.iter().filter(|n| side * n.0 >= 160.0).collect();
-                let peak = range
+                let peak = nodes
                     .iter()
+                    .filter(|n| side * n.0 >= 160.0)
                     .max_by(|p, q| (-side * p.1).total_cmp(&(-side * q.1)))
                     .unwrap();
                 let from_180 = 180.0 - peak.0.abs();

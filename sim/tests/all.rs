@@ -17,6 +17,8 @@ mod aero_aerodas;
 mod aero_builtin;
 #[path = "aero_database.rs"]
 mod aero_database;
+#[path = "aero_reverse_flow.rs"]
+mod aero_reverse_flow;
 #[path = "aero_table.rs"]
 mod aero_table;
 #[path = "atmosphere.rs"]

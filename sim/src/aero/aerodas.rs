@@ -26,6 +26,9 @@
 //! linearly so that alpha = A0 + 180 deg maps to A0 (for A0 = 0 the drag
 //! reflection is exactly CD(alpha) = CD(180 - alpha)). The result is
 //! continuous on the whole circle, CL(A0 + 180) = 0 and CD(A0 + 180) = CD0.
+//! That reflection carries the pre-stall lift slope and stall into reverse
+//! flow; [`super::AerodasReverseFlow`] replaces the lift there with the
+//! measured reverse-flow behaviour (the built-in `naca0012_aerodas` uses it).
 
 use super::{AeroError, SectionCoefficients, SectionModel, wrap_angle_rad};
 
@@ -330,6 +333,30 @@ impl Aerodas {
         }
         let phase_deg = ACD2_DEG * (alpha_deg - d.acd1_deg) / (ACD2_DEG - d.acd1_deg);
         d.cd1max + (d.cd2max - d.cd1max) * phase_deg.to_radians().sin()
+    }
+
+    /// The post-stall lift branch alone, eq. 11b without the eq. 11a cut
+    /// below ACL1, for A0 <= alpha <= 92 deg.
+    fn cl2_uncut(&self, alpha_deg: f64) -> f64 {
+        S2_PER_DEG * (alpha_deg - ACL2_ZERO_DEG)
+            - self.d.rcl2 * ((ACL2_ZERO_DEG - alpha_deg) / CL2_HUMP_DEG).powf(self.d.n2)
+    }
+
+    /// The post-stall lift branch CL2 alone (eq. 11b with no eq. 11a cut and
+    /// no CL1), at any `alpha_deg`, carried around the circle exactly as
+    /// [`Self::coefficients_deg`] carries the combined curve (mirror about
+    /// A0, reflection with sign change about 92 deg, stretched so that
+    /// A0 + 180 maps to A0). The reverse-flow model blends into it.
+    pub fn cl2_branch_deg(&self, alpha_deg: f64) -> f64 {
+        let a0 = self.d.a0_deg;
+        let beta_deg = wrap_angle_rad((alpha_deg - a0).to_radians()).to_degrees();
+        let half_deg = a0 + beta_deg.abs();
+        let sign = if beta_deg < 0.0 { -1.0 } else { 1.0 };
+        if half_deg <= ACL2_ZERO_DEG {
+            return sign * self.cl2_uncut(half_deg);
+        }
+        let stretch = (ACL2_ZERO_DEG - a0) / (a0 + 180.0 - ACL2_ZERO_DEG);
+        -sign * self.cl2_uncut(ACL2_ZERO_DEG - (half_deg - ACL2_ZERO_DEG) * stretch)
     }
 
     /// Forward-quadrant lift, A0 <= alpha <= 92 deg: max(CL1, CL2).

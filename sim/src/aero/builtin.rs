@@ -9,12 +9,13 @@
 //! build, never in the loop), which keeps the crate free of global state.
 //!
 //! Also `naca0012_aerodas`: the closed-form AERODAS model with
-//! [`NACA0012_PARAMS`], tabulated every [`TABULATION_STEP_DEG`], for
-//! comparison with the NeuralFoil-based `naca0012`.
+//! [`NACA0012_PARAMS`] and, near 180 deg, the same reverse-flow lift model as
+//! the tables ([`AerodasReverseFlow`]), tabulated every
+//! [`TABULATION_STEP_DEG`], for comparison with the NeuralFoil-based `naca0012`.
 
 use std::sync::Arc;
 
-use super::{Aerodas, AerodasParams, PolarTable, SectionModel};
+use super::{Aerodas, AerodasParams, AerodasReverseFlow, PolarTable, SectionModel};
 
 /// One generated table compiled into the binary: name and CSV text.
 struct DatabaseEntry {
@@ -151,7 +152,7 @@ pub fn builtin(name: &str) -> Option<Arc<dyn SectionModel>> {
 /// so no known name yields `None`.
 pub fn builtin_table(name: &str) -> Option<PolarTable> {
     if name == AERODAS_NACA0012 {
-        let model = Aerodas::new(NACA0012_PARAMS).ok()?;
+        let model = AerodasReverseFlow::new(Aerodas::new(NACA0012_PARAMS).ok()?).ok()?;
         return tabulate(&model);
     }
     let entry = DATABASE.iter().find(|e| e.name == name)?;
@@ -210,8 +211,8 @@ fn info_of(name: &'static str, metadata: &[(String, String)]) -> BuiltinInfo {
         .or_else(|| naca4_thickness(name))
         .or_else(|| (name == AERODAS_NACA0012).then_some(NACA0012_PARAMS.thickness_ratio));
     let source = if name == AERODAS_NACA0012 {
-        "AERODAS closed form (Spera 2008), NACA 0012 parameters of Abbott & von Doenhoff; \
-         tabulated every 0.1 deg"
+        "AERODAS closed form (Spera 2008), NACA 0012 parameters of Abbott & von Doenhoff, \
+         reverse flow after Sheldahl & Klimas; tabulated every 0.1 deg"
             .to_string()
     } else {
         let coordinates = find(&|k| k.contains("coordinates") || k == "source");

@@ -6,12 +6,14 @@
 //!
 //! Implementations: [`LinearSection`] (test double), [`PolarTable`] (CSV or
 //! generated tables, Re-dependent), [`Aerodas`] (Spera's closed-form model),
-//! and named built-ins through [`builtin`].
+//! [`AerodasReverseFlow`] (AERODAS with the reverse-flow lift of the
+//! generated tables), and named built-ins through [`builtin`].
 
 mod aerodas;
 mod builtin;
 mod error;
 mod grid;
+mod reverse_flow;
 mod table;
 
 pub use aerodas::{Aerodas, AerodasDerived, AerodasParams};
@@ -20,6 +22,11 @@ pub use builtin::{
     builtin_names, builtin_table, tabulate,
 };
 pub use error::AeroError;
+pub use reverse_flow::{
+    AerodasReverseFlow, REVERSE_DROP_DEG, REVERSE_DROP_FRACTION, REVERSE_JOIN_MAX_DEG,
+    REVERSE_JOIN_MIN_DEG, REVERSE_ROUNDING, REVERSE_SLOPE_FACTOR, REVERSE_SLOPE_MAX_PER_DEG,
+    REVERSE_SLOPE_MIN_PER_DEG, REVERSE_STALL_DEG, ReverseFlowLift, reverse_theta_deg,
+};
 pub use table::{PolarNodes, PolarTable};
 
 /// Lift and drag coefficients of a 2-D section (dimensionless).
