@@ -10,42 +10,75 @@
 //!   5 us, then `sched_yield`, so a peer on the same core gets to run), no
 //!   wake-up events, no handshake, no checks.
 //!
+//! Both run one ping-pong loop ([`ping_pong`]), the plant side and the echo
+//! pinned to two different CPUs when there are two (as `sim latency` does).
 //! The gap between the two is what the link adds to iceoryx2. One iteration is
 //! one round trip. Run with
 //! `cargo bench -p fsw_interface --bench latency -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use fsw_interface::cpu::{CpuPair, pin_current_thread};
 use fsw_interface::latency::{ECHO_TIMEOUT, run_echo};
 use fsw_interface::messages::{HANDSHAKE_FLAG_END_OF_RUN, ROLE_PLANT};
 use fsw_interface::shm::{ShmConfig, ShmFswLink, ShmPlantLink};
 use fsw_interface::spin::spin_pause;
 use fsw_interface::{ActuatorCommand, Handshake, PlantLink, SensorFrame, WaitPolicy};
 use iceoryx2::prelude::{NodeBuilder, ServiceName, ipc};
+use std::cell::{Cell, RefCell};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+
+/// Pins the calling thread to the plant's CPU and returns the echo's, when
+/// this process may run on two CPUs (as `sim latency` does by default).
+fn pin_plant_side() -> Option<usize> {
+    let cpus = CpuPair::first_two_allowed()?;
+    pin_current_thread(cpus.plant).expect("pin the plant side");
+    Some(cpus.fsw)
+}
+
+/// Pins the calling (echo) thread to `cpu`, if given.
+fn pin_echo_side(cpu: Option<usize>) {
+    if let Some(cpu) = cpu {
+        pin_current_thread(cpu).expect("pin the echo side");
+    }
+}
 
 /// Sequence number that tells the raw echo thread to stop.
 const STOP: u64 = u64::MAX;
 /// Sequence number of the raw connection probe (answered, not measured).
 const PROBE: u64 = u64::MAX - 1;
 
-/// One round trip of frame `sequence` over the project's link.
-fn link_round_trip(plant: &mut ShmPlantLink, sequence: u64) {
-    let frame = SensorFrame {
-        sequence,
-        ..SensorFrame::default()
-    };
-    plant.send_frame(&frame).expect("send frame");
-    loop {
-        match plant
-            .receive_command(ECHO_TIMEOUT)
-            .expect("receive command")
-        {
-            Some(c) if c.echoed_sequence == sequence => return,
-            Some(_) => {}
-            None => panic!("no echo of frame {sequence} within {ECHO_TIMEOUT:?}"),
+/// `iters` round trips from `*sequence` on (which moves on by `iters`), timed:
+/// `send` publishes the frame of a sequence number, `receive` polls for a
+/// command (`None`: nothing yet) until the one echoing it arrives.
+fn ping_pong(
+    iters: u64,
+    sequence: &mut u64,
+    mut send: impl FnMut(SensorFrame),
+    mut receive: impl FnMut() -> Option<ActuatorCommand>,
+) -> Duration {
+    let start = Instant::now();
+    for _ in 0..iters {
+        let seq = *sequence;
+        send(SensorFrame {
+            sequence: seq,
+            ..SensorFrame::default()
+        });
+        let sent = Instant::now();
+        loop {
+            match receive() {
+                Some(c) if c.echoed_sequence == seq => break,
+                Some(_) => {}
+                None if sent.elapsed() > ECHO_TIMEOUT => {
+                    panic!("no echo of frame {seq} within {ECHO_TIMEOUT:?}")
+                }
+                None => {}
+            }
         }
+        black_box(seq);
+        *sequence += 1;
     }
+    start.elapsed()
 }
 
 fn shm_spin(c: &mut Criterion) {
@@ -54,7 +87,9 @@ fn shm_spin(c: &mut Criterion) {
     let config = ShmConfig::new(&run_id, WaitPolicy::Spin);
     let mut plant = ShmPlantLink::open(&config).expect("plant link");
     let echo_config = config.clone();
+    let echo_cpu = pin_plant_side();
     let echo = std::thread::spawn(move || {
+        pin_echo_side(echo_cpu);
         let mut fsw = ShmFswLink::open(&echo_config).expect("FSW link");
         run_echo(&mut fsw, ECHO_TIMEOUT).expect("echo")
     });
@@ -68,12 +103,18 @@ fn shm_spin(c: &mut Criterion) {
     let mut sequence = 0u64;
     c.bench_function("latency/shm_spin", |b| {
         b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                link_round_trip(&mut plant, sequence);
-                sequence += 1;
-            }
-            start.elapsed()
+            let plant = RefCell::new(&mut plant);
+            ping_pong(
+                iters,
+                &mut sequence,
+                |frame| plant.borrow_mut().send_frame(&frame).expect("send frame"),
+                || {
+                    plant
+                        .borrow_mut()
+                        .receive_command(ECHO_TIMEOUT)
+                        .expect("receive command")
+                },
+            )
         })
     });
     let end = Handshake {
@@ -140,7 +181,11 @@ fn raw_iceoryx2(c: &mut Criterion) {
         .expect("command service");
     let publisher = frames.publisher_builder().create().expect("publisher");
     let subscriber = commands.subscriber_builder().create().expect("subscriber");
-    let echo = std::thread::spawn(raw_echo);
+    let echo_cpu = pin_plant_side();
+    let echo = std::thread::spawn(move || {
+        pin_echo_side(echo_cpu);
+        raw_echo()
+    });
     // A frame sent before the echo's subscriber exists is lost: probe until answered.
     let connected_by = Instant::now() + ECHO_TIMEOUT;
     'probe: loop {
@@ -162,25 +207,22 @@ fn raw_iceoryx2(c: &mut Criterion) {
     let mut sequence = 0u64;
     c.bench_function("latency/raw_iceoryx2", |b| {
         b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                let frame = SensorFrame {
-                    sequence,
-                    ..SensorFrame::default()
-                };
-                publisher.send_copy(frame).expect("send frame");
-                let sent = Instant::now();
-                loop {
-                    match subscriber.receive().expect("receive command") {
-                        Some(s) if s.payload().echoed_sequence == sequence => break,
-                        Some(_) => {}
-                        None => spin_pause(sent.elapsed()),
+            let idle_since = Cell::new(Instant::now());
+            ping_pong(
+                iters,
+                &mut sequence,
+                |frame| {
+                    publisher.send_copy(frame).expect("send frame");
+                    idle_since.set(Instant::now());
+                },
+                || match subscriber.receive().expect("receive command") {
+                    Some(s) => Some(*s.payload()),
+                    None => {
+                        spin_pause(idle_since.get().elapsed());
+                        None
                     }
-                }
-                black_box(sequence);
-                sequence += 1;
-            }
-            start.elapsed()
+                },
+            )
         })
     });
     let stop = SensorFrame {

@@ -38,8 +38,12 @@
 //! would be below the cold solve's tolerance, so both agree to about 1e-12 rad. A guess
 //! outside the quadrant the cold solve searches first, or no convergence within
 //! [`WARM_MAX_EVALUATIONS`], falls back to the cold bracket scan, so the warm solve succeeds
-//! wherever the cold one does. Where the residual has several roots in that quadrant (not
-//! seen in the rotors tested), the warm solve follows the root it started near.
+//! wherever the cold one does. Where the residual has several roots in that quadrant, the
+//! warm solve follows the root it started near, while the cold one takes the first its scan
+//! brackets: on the baseline descent with BEM, tip loss and a rigid hub (320 element solves
+//! per stage), 184 solves found another root, close by (phi 0.5415 against 0.5315 rad on a
+//! residual nearly flat there); thrust differed by more than 0.1 % in 23 of 6153 telemetry
+//! rows (at most 1.1 %, t = 4.15 s), and the touchdown state by 2e-13 relative.
 
 use super::super::RotorError;
 use super::super::bet::{AirConstants, ElementSolution, element_loads};
