@@ -9,6 +9,7 @@ use toml::de::{DeTable, DeValue};
 
 use crate::scenario::check::{Checker, Limits};
 use crate::scenario::overrides::{self, Override, parse_key_path, value_to_toml};
+use crate::scenario::read_input_file;
 use crate::scenario::{ScenarioError, ScenarioErrorKind};
 
 use super::criteria::{Comparison, Criterion, Expected};
@@ -224,15 +225,7 @@ struct RawCriterion {
 /// of the campaign document: `campaign.runs`, `dispersion[0].sigma`,
 /// `scenario.simulation.t_end_s`) applied first.
 pub fn load_campaign(path: &Path, sets: &[Override]) -> Result<CampaignSpec, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|err| ScenarioError {
-        file: path.to_path_buf(),
-        key: String::new(),
-        line: None,
-        column: None,
-        kind: ScenarioErrorKind::Read {
-            reason: err.to_string(),
-        },
-    })?;
+    let text = read_input_file(path)?;
     parse_campaign(&text, path, sets)
 }
 
@@ -283,12 +276,10 @@ fn build(raw: RawFile, path: &Path, ck: &Checker<'_>) -> Result<CampaignSpec, Sc
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
         && !name.starts_with('.');
     if !name_ok {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             "campaign.name",
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("name {name:?} cannot name an output folder"),
-                allowed: "ASCII letters, digits, `_`, `-`, `.`, not starting with `.`".into(),
-            },
+            format!("name {name:?} cannot name an output folder"),
+            "ASCII letters, digits, `_`, `-`, `.`, not starting with `.`",
         ));
     }
     let scenario = ck.required(
@@ -300,12 +291,10 @@ fn build(raw: RawFile, path: &Path, ck: &Checker<'_>) -> Result<CampaignSpec, Sc
     let joined = base.join(&scenario);
     let scenario_file = joined.canonicalize().unwrap_or(joined);
     if !scenario_file.is_file() {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             "campaign.scenario",
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("scenario file {} does not exist", scenario_file.display()),
-                allowed: "an existing scenario file, relative to the campaign file's folder".into(),
-            },
+            format!("scenario file {} does not exist", scenario_file.display()),
+            "an existing scenario file, relative to the campaign file's folder",
         ));
     }
     let runs = ck.integer(
@@ -339,14 +328,11 @@ fn build(raw: RawFile, path: &Path, ck: &Checker<'_>) -> Result<CampaignSpec, Sc
         })
         .transpose()?;
     if realtime.is_some() && fsw == FswChoice::None {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             "campaign.realtime",
-            ScenarioErrorKind::Inconsistent {
-                reason: "real time paces the plant against a flight software; fsw = \"none\" \
-                         runs open loop"
-                    .into(),
-                allowed: "realtime with fsw = \"child\" or \"inproc\"".into(),
-            },
+            "real time paces the plant against a flight software; fsw = \"none\" \
+             runs open loop",
+            "realtime with fsw = \"child\" or \"inproc\"",
         ));
     }
     let mut scenario_overrides = Vec::new();
@@ -377,12 +363,10 @@ fn build(raw: RawFile, path: &Path, ck: &Checker<'_>) -> Result<CampaignSpec, Sc
         .map(|s| s.values.len() as u64)
         .product();
     if points > MAX_SWEEP_POINTS {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             "sweep",
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("the sweeps make {points} points"),
-                allowed: format!("at most {MAX_SWEEP_POINTS} points"),
-            },
+            format!("the sweeps make {points} points"),
+            format!("at most {MAX_SWEEP_POINTS} points"),
         ));
     }
     let criteria = raw
@@ -465,23 +449,18 @@ fn scenario_key(
         "a dotted scenario key, e.g. vehicle.payload_mass_kg",
     )?;
     if parse_key_path(&key).is_none() {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             &name,
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("{key:?} is not a dotted key"),
-                allowed: "names joined by `.`, array indices as `[N]`, e.g. \
-                          environment.gusts[0].speed_mps"
-                    .into(),
-            },
+            format!("{key:?} is not a dotted key"),
+            "names joined by `.`, array indices as `[N]`, e.g. \
+             environment.gusts[0].speed_mps",
         ));
     }
     if key == "seed" || key == "name" {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             &name,
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("`{key}` is set by the campaign for every run"),
-                allowed: "any scenario key but `seed` and `name`".into(),
-            },
+            format!("`{key}` is set by the campaign for every run"),
+            "any scenario key but `seed` and `name`",
         ));
     }
     Ok(key)
@@ -528,12 +507,10 @@ fn build_dispersion(
     ];
     for (param, present) in given {
         if present && !params.contains(&param) {
-            return Err(ck.error(
+            return Err(ck.inconsistent(
                 &format!("{entry}.{param}"),
-                ScenarioErrorKind::Inconsistent {
-                    reason: format!("`{param}` is not a parameter of dist = \"{dist}\""),
-                    allowed: params.join(", "),
-                },
+                format!("`{param}` is not a parameter of dist = \"{dist}\""),
+                params.join(", "),
             ));
         }
     }
@@ -641,28 +618,17 @@ fn build_choice(
     weights: Option<Vec<f64>>,
     ck: &Checker<'_>,
 ) -> Result<Distribution, ScenarioError> {
-    let values = ck.required(
+    let values = ck.required_non_empty(
         &format!("{entry}.values"),
         values,
         "an array of one or more TOML values",
     )?;
-    if values.is_empty() {
-        return Err(ck.error(
-            &format!("{entry}.values"),
-            ScenarioErrorKind::Inconsistent {
-                reason: "the array is empty".into(),
-                allowed: "one or more values".into(),
-            },
-        ));
-    }
     if let Some(w) = &weights {
         if w.len() != values.len() {
-            return Err(ck.error(
+            return Err(ck.inconsistent(
                 &format!("{entry}.weights"),
-                ScenarioErrorKind::Inconsistent {
-                    reason: format!("{} weights for {} values", w.len(), values.len()),
-                    allowed: "one weight per value".into(),
-                },
+                format!("{} weights for {} values", w.len(), values.len()),
+                "one weight per value",
             ));
         }
         for (j, x) in w.iter().enumerate() {
@@ -673,12 +639,10 @@ fn build_choice(
             )?;
         }
         if w.iter().sum::<f64>() <= 0.0 {
-            return Err(ck.error(
+            return Err(ck.inconsistent(
                 &format!("{entry}.weights"),
-                ScenarioErrorKind::Inconsistent {
-                    reason: "the weights sum to 0".into(),
-                    allowed: "weights >= 0 with a positive sum".into(),
-                },
+                "the weights sum to 0",
+                "weights >= 0 with a positive sum",
             ));
         }
     }
@@ -702,20 +666,11 @@ fn build_sweep(i: usize, raw: RawSweep, ck: &Checker<'_>) -> Result<Vec<Sweep>, 
         return build_paired_sweep(&entry, keys, raw.values, ck);
     }
     let key = scenario_key(ck, &entry, raw.key)?;
-    let values = ck.required(
+    let values = ck.required_non_empty(
         &format!("{entry}.values"),
         raw.values,
         "an array of one or more TOML values",
     )?;
-    if values.is_empty() {
-        return Err(ck.error(
-            &format!("{entry}.values"),
-            ScenarioErrorKind::Inconsistent {
-                reason: "the array is empty".into(),
-                allowed: "one or more values".into(),
-            },
-        ));
-    }
     Ok(vec![Sweep {
         key,
         values: values.iter().map(value_to_toml).collect(),
@@ -731,17 +686,8 @@ fn build_paired_sweep(
     rows: Option<Vec<toml::Value>>,
     ck: &Checker<'_>,
 ) -> Result<Vec<Sweep>, ScenarioError> {
-    let inconsistent = |key: &str, reason: String, allowed: &str| {
-        ck.error(
-            key,
-            ScenarioErrorKind::Inconsistent {
-                reason,
-                allowed: allowed.into(),
-            },
-        )
-    };
     if keys.len() < 2 {
-        return Err(inconsistent(
+        return Err(ck.inconsistent(
             &format!("{entry}.keys"),
             format!("{} key(s)", keys.len()),
             "two or more keys that step together (one key: `key`)",
@@ -752,23 +698,16 @@ fn build_paired_sweep(
         .enumerate()
         .map(|(j, k)| scenario_key(ck, &format!("{entry}.keys[{j}]"), Some(k)))
         .collect::<Result<Vec<_>, _>>()?;
-    let rows = ck.required(
+    let rows = ck.required_non_empty(
         &format!("{entry}.values"),
         rows,
         "an array of rows, each an array of one value per key",
     )?;
-    if rows.is_empty() {
-        return Err(inconsistent(
-            &format!("{entry}.values"),
-            "the array is empty".into(),
-            "one or more rows",
-        ));
-    }
     let mut columns = vec![Vec::with_capacity(rows.len()); keys.len()];
     for (r, row) in rows.iter().enumerate() {
         let cells = row.as_array().filter(|c| c.len() == keys.len());
         let Some(cells) = cells else {
-            return Err(inconsistent(
+            return Err(ck.inconsistent(
                 &format!("{entry}.values[{r}]"),
                 format!(
                     "row {} is not an array of {} values",
@@ -812,12 +751,10 @@ fn check_distinct_keys(
         .collect::<Vec<_>>();
     for (j, (entry, key)) in keys.iter().enumerate() {
         if let Some((first, _)) = keys[..j].iter().find(|(_, k)| k == key) {
-            return Err(ck.error(
+            return Err(ck.inconsistent(
                 entry,
-                ScenarioErrorKind::Inconsistent {
-                    reason: format!("`{key}` is already varied by {first}"),
-                    allowed: "each scenario key in one dispersion or sweep".into(),
-                },
+                format!("`{key}` is already varied by {first}"),
+                "each scenario key in one dispersion or sweep",
             ));
         }
     }
@@ -836,12 +773,10 @@ fn build_criterion(
         "a summary.json key, dotted (touchdown_vertical_speed_mps, timing.rtt_us.p99, outcome)",
     )?;
     if parse_key_path(&metric).is_none() {
-        return Err(ck.error(
+        return Err(ck.inconsistent(
             &format!("{entry}.metric"),
-            ScenarioErrorKind::Inconsistent {
-                reason: format!("{metric:?} is not a dotted key"),
-                allowed: "a summary.json key, dotted, e.g. timing.rtt_us.p99".into(),
-            },
+            format!("{metric:?} is not a dotted key"),
+            "a summary.json key, dotted, e.g. timing.rtt_us.p99",
         ));
     }
     let min_rate = ck.required_number(
@@ -860,12 +795,10 @@ fn build_criterion(
     let (min, max) = (num("min", raw.min)?, num("max", raw.max)?);
     let comparison = match (raw.equals, min, max) {
         (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-            return Err(ck.error(
+            return Err(ck.inconsistent(
                 &format!("{entry}.equals"),
-                ScenarioErrorKind::Inconsistent {
-                    reason: "`equals` cannot be combined with `min` or `max`".into(),
-                    allowed: "either equals, or min and/or max".into(),
-                },
+                "`equals` cannot be combined with `min` or `max`",
+                "either equals, or min and/or max",
             ));
         }
         (Some(value), None, None) => Comparison::Equals(match value {
@@ -874,12 +807,10 @@ fn build_criterion(
             toml::Value::Integer(n) => Expected::Number(n as f64),
             toml::Value::Float(x) if x.is_finite() => Expected::Number(x),
             other => {
-                return Err(ck.error(
+                return Err(ck.inconsistent(
                     &format!("{entry}.equals"),
-                    ScenarioErrorKind::Inconsistent {
-                        reason: format!("{} cannot be compared", other.type_str()),
-                        allowed: "a string, a boolean or a finite number".into(),
-                    },
+                    format!("{} cannot be compared", other.type_str()),
+                    "a string, a boolean or a finite number",
                 ));
             }
         }),

@@ -186,6 +186,38 @@ impl<'a> Checker<'a> {
         })
     }
 
+    /// An `Inconsistent` error about `key`: values each valid that do not fit
+    /// together (`reason`), and what would be accepted (`allowed`).
+    pub(crate) fn inconsistent(
+        &self,
+        key: &str,
+        reason: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> ScenarioError {
+        self.error(
+            key,
+            ScenarioErrorKind::Inconsistent {
+                reason: reason.into(),
+                allowed: allowed.into(),
+            },
+        )
+    }
+
+    /// The array of a required key holding at least one element: a `Missing`
+    /// error stating `allowed` when absent, an `Inconsistent` one when empty.
+    pub(crate) fn required_non_empty<T>(
+        &self,
+        key: &str,
+        value: Option<Vec<T>>,
+        allowed: &str,
+    ) -> Result<Vec<T>, ScenarioError> {
+        let items = self.required(key, value, allowed)?;
+        if items.is_empty() {
+            return Err(self.inconsistent(key, "the array is empty", allowed));
+        }
+        Ok(items)
+    }
+
     /// `x` if finite and inside `limits`, else a `NotFinite`/`OutOfRange` error.
     pub(crate) fn number(&self, key: &str, x: f64, limits: Limits) -> Result<f64, ScenarioError> {
         if !x.is_finite() {

@@ -26,6 +26,20 @@ pub struct ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// The text of the file at `path`, or a [`ScenarioErrorKind::Read`] error
+/// naming it (scenario and campaign files alike).
+pub(crate) fn read_input_file(path: &std::path::Path) -> Result<String, ScenarioError> {
+    std::fs::read_to_string(path).map_err(|err| ScenarioError {
+        file: path.to_path_buf(),
+        key: String::new(),
+        line: None,
+        column: None,
+        kind: ScenarioErrorKind::Read {
+            reason: err.to_string(),
+        },
+    })
+}
+
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;

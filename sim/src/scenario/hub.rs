@@ -12,7 +12,7 @@
 use serde::Deserialize;
 
 use super::check::{Checker, Limits};
-use super::error::{ScenarioError, ScenarioErrorKind};
+use super::error::ScenarioError;
 use crate::rotor::{FlapHubParams, HubType, MIN_DYNAMIC_AZIMUTHS};
 
 /// Default flap stops `[down, up]`, deg.
@@ -77,17 +77,8 @@ pub(crate) fn build_hub(
         RawHubType::Articulated => HubType::Articulated,
         RawHubType::Teetering => HubType::Teetering,
     };
-    let inconsistent = |key: &str, reason: String, allowed: &str| {
-        ck.error(
-            key,
-            ScenarioErrorKind::Inconsistent {
-                reason,
-                allowed: allowed.to_owned(),
-            },
-        )
-    };
     if rotor.pitt_peters && rotor.azimuths < MIN_DYNAMIC_AZIMUTHS as i64 {
-        return Err(inconsistent(
+        return Err(ck.inconsistent(
             "rotor.azimuths",
             format!(
                 "{} azimuth stations with Pitt-Peters inflow",
@@ -100,21 +91,21 @@ pub(crate) fn build_hub(
         return reject_flap_keys(&raw, ck).map(|()| None);
     }
     if hub_type == HubType::Teetering && rotor.blades != 2 {
-        return Err(inconsistent(
+        return Err(ck.inconsistent(
             "rotor.hub.type",
             format!("a teetering hub with rotor.blades = {}", rotor.blades),
             "\"teetering\" with rotor.blades = 2 (\"articulated\" for more blades)",
         ));
     }
     if rotor.azimuths < MIN_DYNAMIC_AZIMUTHS as i64 {
-        return Err(inconsistent(
+        return Err(ck.inconsistent(
             "rotor.azimuths",
             format!("{} azimuth stations with a flapping hub", rotor.azimuths),
             "rotor.azimuths >= 4 with rotor.hub.type = \"articulated\" or \"teetering\"",
         ));
     }
     if rotor.bem {
-        return Err(inconsistent(
+        return Err(ck.inconsistent(
             "rotor.inflow",
             "blade-element momentum inflow with a flapping hub".to_owned(),
             "\"none\", \"uniform\" or \"pitt_peters\" with a flapping hub",
@@ -198,12 +189,10 @@ fn reject_flap_keys(raw: &RawHub, ck: &Checker<'_>) -> Result<(), ScenarioError>
     ];
     match given.iter().find(|(_, is_given)| *is_given) {
         None => Ok(()),
-        Some((name, _)) => Err(ck.error(
+        Some((name, _)) => Err(ck.inconsistent(
             &format!("rotor.hub.{name}"),
-            ScenarioErrorKind::Inconsistent {
-                reason: "a flapping parameter with a rigid hub".to_owned(),
-                allowed: "only with rotor.hub.type = \"articulated\" or \"teetering\"".to_owned(),
-            },
+            "a flapping parameter with a rigid hub",
+            "only with rotor.hub.type = \"articulated\" or \"teetering\"",
         )),
     }
 }

@@ -165,6 +165,7 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
+pub(crate) use error::read_input_file;
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use fsw::{
     DEFAULT_ACTUATOR_LATENCY_S, DEFAULT_FSW_PERIOD_S, DEFAULT_FSW_TIMEOUT_S,
@@ -189,15 +190,7 @@ pub fn builtin_airfoil_names() -> &'static [&'static str] {
 
 /// Reads and validates the scenario file at `path`.
 pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|err| ScenarioError {
-        file: path.to_path_buf(),
-        key: String::new(),
-        line: None,
-        column: None,
-        kind: ScenarioErrorKind::Read {
-            reason: err.to_string(),
-        },
-    })?;
+    let text = read_input_file(path)?;
     parse_scenario(&text, path)
 }
 

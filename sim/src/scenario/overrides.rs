@@ -190,20 +190,8 @@ pub fn load_scenario_with(
     path: &Path,
     overrides: &[Override],
 ) -> Result<super::Scenario, ScenarioError> {
-    let text = read_file(path)?;
+    let text = super::read_input_file(path)?;
     parse_scenario_with(&text, path, overrides)
-}
-
-fn read_file(path: &Path) -> Result<String, ScenarioError> {
-    std::fs::read_to_string(path).map_err(|err| ScenarioError {
-        file: path.to_path_buf(),
-        key: String::new(),
-        line: None,
-        column: None,
-        kind: ScenarioErrorKind::Read {
-            reason: err.to_string(),
-        },
-    })
 }
 
 /// The scenario file at `path` with `overrides` applied, validated, and
@@ -211,7 +199,7 @@ fn read_file(path: &Path) -> Result<String, ScenarioError> {
 /// file stem), relative `polar_file` paths made absolute. Keys are in
 /// alphabetical order and comments are dropped.
 pub fn resolved_toml(path: &Path, overrides: &[Override]) -> Result<String, ScenarioError> {
-    let text = read_file(path)?;
+    let text = super::read_input_file(path)?;
     resolved_toml_of(&text, path, overrides)
 }
 
