@@ -19,6 +19,10 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+#[path = "../../tests/src/run_files.rs"]
+mod run_files;
+pub use run_files::{column, read_events as events, read_telemetry as telemetry};
+
 /// A short, coarse scenario: 60 m drop, rotor opened by the FSW at 55 m.
 pub const SCENARIO: &str = r#"
 name = "closed_loop_test"
@@ -274,49 +278,4 @@ pub fn open_loop(text: &str, tag: &str) -> (Summary, PathBuf) {
     };
     let report = sim::runner::run(&sc, &options).expect("run");
     (report.summary, dir)
-}
-
-/// `telemetry.csv` of `dir`: header and rows.
-pub fn telemetry(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(dir.join("telemetry.csv")).expect("telemetry.csv");
-    let header = reader
-        .headers()
-        .expect("header")
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let rows = reader
-        .records()
-        .map(|r| {
-            r.expect("row")
-                .iter()
-                .map(|v| v.parse::<f64>().expect("number"))
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
-/// Index of column `name`.
-pub fn column(header: &[String], name: &str) -> usize {
-    header
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name}"))
-}
-
-/// `events.csv` of `dir`, as (t_s, event, detail).
-pub fn events(dir: &Path) -> Vec<(f64, String, String)> {
-    let mut reader = csv::Reader::from_path(dir.join("events.csv")).expect("events.csv");
-    reader
-        .records()
-        .map(|r| {
-            let r = r.expect("event row");
-            (
-                r[0].parse().expect("t_s"),
-                r[1].to_string(),
-                r[2].to_string(),
-            )
-        })
-        .collect()
 }

@@ -9,8 +9,8 @@ use sim::rotor::inflow::pitt_peters::{
     APPARENT_MASS_UNIFORM, InflowForcing, uniform_mass_flow_mps,
 };
 use sim::rotor::{
-    BladeGeometry, FlapHub, FlapHubParams, HubType, Inflow, InflowState, RotorDofs, RotorMesh,
-    RotorModel, RotorOperatingPoint,
+    BladeGeometry, DynamicLoads, FlapHub, FlapHubParams, HubType, Inflow, InflowState, RotorDofs,
+    RotorMesh, RotorModel, RotorOperatingPoint,
 };
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -140,7 +140,8 @@ fn forward_flight_gives_momentum_theory_and_the_skewed_gradient() {
     }
 }
 
-fn uniform_rate(model: &RotorModel, op: &RotorOperatingPoint, v0: f64) -> f64 {
+/// Loads and state rates of `model` at `op` with uniform induced velocity `v0`.
+fn dynamic_at(model: &RotorModel, op: &RotorOperatingPoint, v0: f64) -> DynamicLoads {
     let dofs = RotorDofs {
         induced_velocity_mps: Vector3::new(v0, 0.0, 0.0),
         ..RotorDofs::default()
@@ -148,21 +149,16 @@ fn uniform_rate(model: &RotorModel, op: &RotorOperatingPoint, v0: f64) -> f64 {
     model
         .dynamic_loads(op, &dofs, &mut InflowState::default(), 1.0)
         .unwrap()
-        .rates
-        .induced_velocity_mps
-        .x
 }
 
+/// Time derivative of the uniform induced velocity, m/s^2.
+fn uniform_rate(model: &RotorModel, op: &RotorOperatingPoint, v0: f64) -> f64 {
+    dynamic_at(model, op, v0).rates.induced_velocity_mps.x
+}
+
+/// Thrust, N.
 fn thrust_at(model: &RotorModel, op: &RotorOperatingPoint, v0: f64) -> f64 {
-    let dofs = RotorDofs {
-        induced_velocity_mps: Vector3::new(v0, 0.0, 0.0),
-        ..RotorDofs::default()
-    };
-    model
-        .dynamic_loads(op, &dofs, &mut InflowState::default(), 1.0)
-        .unwrap()
-        .loads
-        .thrust_n
+    dynamic_at(model, op, v0).loads.thrust_n
 }
 
 #[test]

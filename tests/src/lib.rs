@@ -4,6 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod run_files;
+pub use run_files::{column, read_events, read_telemetry};
+
 /// Root folder of the workspace (the parent of this package).
 pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -73,35 +76,6 @@ pub fn run_sim(args: &[&str]) -> Output {
 pub fn read_summary(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json exists");
     serde_json::from_str(&text).expect("summary.json is JSON")
-}
-
-/// Reads `dir/telemetry.csv` into its header and rows of numbers.
-pub fn read_telemetry(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(dir.join("telemetry.csv")).expect("telemetry.csv");
-    let header = reader
-        .headers()
-        .expect("header")
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let rows = reader
-        .records()
-        .map(|r| {
-            r.expect("row")
-                .iter()
-                .map(|v| v.parse::<f64>().expect("number"))
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
-/// Index of column `name` in a telemetry header.
-pub fn column(header: &[String], name: &str) -> usize {
-    header
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("telemetry has no column {name}"))
 }
 
 /// Runs the `sim` binary with `args` and asserts that it exited with code 0.

@@ -4,7 +4,8 @@
 
 use std::path::Path;
 use tests::{
-    column_values, fresh_dir, read_summary, read_telemetry, run_sim, scenario, write_scenario,
+    column_values, fresh_dir, read_events, read_summary, read_telemetry, run_sim, scenario,
+    write_scenario,
 };
 
 /// `sim run SCENARIO --quiet --out OUT EXTRA...`.
@@ -33,21 +34,6 @@ fn assert_ok(output: &std::process::Output, what: &str) {
     );
 }
 
-fn events(dir: &Path) -> Vec<(f64, String, String)> {
-    let mut reader = csv::Reader::from_path(dir.join("events.csv")).expect("events.csv");
-    reader
-        .records()
-        .map(|r| {
-            let r = r.expect("event row");
-            (
-                r[0].parse().expect("t_s"),
-                r[1].to_string(),
-                r[2].to_string(),
-            )
-        })
-        .collect()
-}
-
 #[test]
 fn a_hung_fsw_process_sends_nothing_for_its_duration_then_answers_again() {
     let out = fresh_dir("faults-hang");
@@ -59,7 +45,7 @@ fn a_hung_fsw_process_sends_nothing_for_its_duration_then_answers_again() {
     assert_ok(&output, "fsw hang");
     let summary = read_summary(&out);
     assert_eq!(summary["outcome"], "time_limit", "{summary}");
-    let ev = events(&out);
+    let ev = read_events(&out);
     assert!(ev.iter().any(|e| e.1 == "fault_start" && e.0 == 30.0));
     assert!(ev.iter().any(|e| e.1 == "fault_end" && e.0 == 31.0));
     assert!(
@@ -86,7 +72,7 @@ fn a_restarted_fsw_process_handshakes_again_and_flies_on() {
     assert_ok(&output, "fsw restart");
     let summary = read_summary(&out);
     assert_eq!(summary["outcome"], "time_limit", "{summary}");
-    let ev = events(&out);
+    let ev = read_events(&out);
     let kill = ev.iter().find(|e| e.1 == "fsw_kill").expect("fsw_kill");
     assert_eq!(kill.0, 30.0);
     let rejoin = ev
@@ -152,7 +138,7 @@ fn fault_keys_take_set_overrides_like_any_key() {
         ],
     );
     assert_ok(&output, "--set faults[0]");
-    let ev = events(&out);
+    let ev = read_events(&out);
     assert!(
         ev.iter().any(|e| e.1 == "fault_start" && e.0 == 20.0),
         "{ev:?}"
