@@ -70,20 +70,35 @@ pub const REASON_SENSOR_GNSS_INCONSISTENT: u32 = 16;
 /// First code an FSW may use for its own modes or reasons.
 pub const FIRST_CUSTOM_CODE: u32 = 1000;
 
+/// Every mode code defined here with its name, in code order: the one
+/// spelling of each mode name (`mode_name`, `mode_code` and the plant's fault
+/// triggers `fsw_mode:<NAME>` all read it).
+pub const MODE_NAMES: [(u32, &str); 9] = [
+    (MODE_NONE, "NONE"),
+    (MODE_ARMED, "ARMED"),
+    (MODE_DEPLOY, "DEPLOY"),
+    (MODE_SPIN_UP, "SPIN_UP"),
+    (MODE_AUTOROTATION, "AUTOROTATION"),
+    (MODE_FLARE, "FLARE"),
+    (MODE_TOUCHDOWN, "TOUCHDOWN"),
+    (MODE_SAFE, "SAFE"),
+    (MODE_COAST, "COAST"),
+];
+
 /// Name of a mode code (`None` for codes not defined here).
 pub fn mode_name(code: u32) -> Option<&'static str> {
-    Some(match code {
-        MODE_NONE => "NONE",
-        MODE_ARMED => "ARMED",
-        MODE_DEPLOY => "DEPLOY",
-        MODE_SPIN_UP => "SPIN_UP",
-        MODE_AUTOROTATION => "AUTOROTATION",
-        MODE_FLARE => "FLARE",
-        MODE_TOUCHDOWN => "TOUCHDOWN",
-        MODE_SAFE => "SAFE",
-        MODE_COAST => "COAST",
-        _ => return None,
-    })
+    MODE_NAMES
+        .iter()
+        .find(|(c, _)| *c == code)
+        .map(|&(_, name)| name)
+}
+
+/// Code of a mode name defined here (`None` for any other name).
+pub fn mode_code(name: &str) -> Option<u32> {
+    MODE_NAMES
+        .iter()
+        .find(|(_, n)| *n == name)
+        .map(|&(code, _)| code)
 }
 
 /// Text of a reason code (`None` for codes not defined here).
@@ -127,6 +142,11 @@ mod tests {
         unique.dedup();
         assert_eq!(unique.len(), names.len());
         assert_eq!(mode_name(MODE_FLARE), Some("FLARE"));
+        for (code, name) in MODE_NAMES {
+            assert_eq!(mode_code(name), Some(code));
+            assert_eq!(mode_name(code), Some(name));
+        }
+        assert_eq!(mode_code("HOVER"), None);
         assert_eq!(mode_name(FIRST_CUSTOM_CODE), None);
         assert_eq!(reason_text(FIRST_CUSTOM_CODE + 3), None);
         assert!((0..=REASON_SENSOR_GNSS_INCONSISTENT).all(|c| reason_text(c).is_some()));

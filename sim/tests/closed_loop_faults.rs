@@ -279,3 +279,66 @@ fn real_time_at_factor_ten_produces_timing_figures() {
     assert_eq!(lines.lines().count() as u64, timing.frames + 1);
     assert!(summary.deploy_time_s.is_some());
 }
+
+/// The `fault_start` events (time, detail) of a lockstep run of `text` whose
+/// test FSW answers the handshake as `edit` makes it, and its mode changes.
+fn fault_starts_and_mode_changes(
+    text: &str,
+    tag: &str,
+    edit: fn(&mut fsw_interface::Handshake),
+) -> (Vec<(f64, String)>, Vec<(f64, String)>) {
+    let mut run = TestRun::new(text, tag);
+    run.edit_handshake = edit;
+    let (result, dir) = run.run(deploy_below());
+    result.expect("run");
+    let of = |name: &str| {
+        events(&dir)
+            .into_iter()
+            .filter(|e| e.1 == name)
+            .map(|e| (e.0, e.2))
+            .collect::<Vec<_>>()
+    };
+    (of("fault_start"), of("fsw_mode"))
+}
+
+/// `after = "fsw_mode:<MODE>"` follows the FSW's own mode names: the test FSW
+/// reports code 2 once it deploys, and `faults[0]` waits for SPIN_UP,
+/// `faults[1]` for DEPLOY. Code 2 named SPIN_UP starts faults[0] on the step
+/// after the report and never faults[1]; named DEPLOY (its usual name) the
+/// other way round; an FSW that names no modes starts neither.
+#[test]
+fn a_mode_trigger_fires_on_the_mode_the_fsw_names_so() {
+    let mut text = short(3.0);
+    for mode in ["SPIN_UP", "DEPLOY"] {
+        text.push_str(&format!(
+            "\n[[faults]]\ntarget = \"sensors.baro\"\nkind = \"off\"\nafter = \"fsw_mode:{mode}\"\n"
+        ));
+    }
+    let dt_s = 0.001;
+    for (tag, edit, started, entered) in [
+        (
+            "mode-renamed",
+            (|hs| hs.set_mode_names(&[(1, "ARMED"), (2, "SPIN_UP")]).unwrap())
+                as fn(&mut fsw_interface::Handshake),
+            "faults[0]",
+            "SPIN_UP",
+        ),
+        ("mode-usual", |_| {}, "faults[1]", "DEPLOY"),
+    ] {
+        let (starts, modes) = fault_starts_and_mode_changes(&text, tag, edit);
+        let (entered_s, _) = modes
+            .iter()
+            .find(|(_, detail)| detail.contains(entered))
+            .unwrap_or_else(|| panic!("{tag}: no {entered} in {modes:?}"));
+        assert_eq!(starts.len(), 1, "{tag}: {starts:?}");
+        let (start_s, detail) = &starts[0];
+        assert!(detail.starts_with(started), "{tag}: {detail}");
+        assert!(
+            *start_s >= *entered_s && *start_s <= entered_s + dt_s + 1e-9,
+            "{tag}: fault at {start_s} s, {entered} entered at {entered_s} s"
+        );
+    }
+    let (unnamed, _) =
+        fault_starts_and_mode_changes(&text, "mode-unnamed", |hs| hs.set_mode_names(&[]).unwrap());
+    assert!(unnamed.is_empty(), "{unnamed:?}");
+}

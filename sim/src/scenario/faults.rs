@@ -11,7 +11,9 @@
 //! - `after = "<event>"` with `delay_s` (>= 0 s, default 0): that long after
 //!   the first occurrence of the event ([`FaultEvent`]: `deploy_commanded`,
 //!   `deploy`, `safe_deploy`, `fsw_lost`, or `fsw_mode:<MODE>` for the FSW
-//!   entering a mode, e.g. `fsw_mode:AUTOROTATION`).
+//!   entering the mode its handshake names `<MODE>`, e.g.
+//!   `fsw_mode:AUTOROTATION`; the names are those of
+//!   `fsw_interface::modes::MODE_NAMES`).
 //!
 //! The kind parameters (each allowed only by the kinds that use it, each kind's
 //! required ones listed in [`supported_kinds`]): `value` (a bias in the
@@ -133,8 +135,10 @@ pub enum FaultEvent {
     SafeDeploy,
     /// `fsw_lost`: the FSW was declared lost.
     FswLost,
-    /// `fsw_mode:<MODE>`: the FSW reported entering this mode (an
-    /// `fsw_interface::modes` code).
+    /// `fsw_mode:<MODE>`: the FSW reported entering the mode it names `<MODE>`
+    /// in its handshake, `<MODE>` one of `fsw_interface::modes::MODE_NAMES`
+    /// (held as that table's code; an FSW's mode code counts by its name,
+    /// so an FSW that names no mode triggers none).
     FswMode(u32),
 }
 
@@ -167,9 +171,7 @@ impl FaultEvent {
     /// Parses an `after` value.
     pub fn parse(text: &str) -> Option<Self> {
         if let Some(mode) = text.strip_prefix(FSW_MODE_PREFIX) {
-            return (0..64)
-                .find(|&code| fsw_interface::modes::mode_name(code) == Some(mode))
-                .map(FaultEvent::FswMode);
+            return fsw_interface::modes::mode_code(mode).map(FaultEvent::FswMode);
         }
         Self::NAMED
             .iter()
@@ -180,8 +182,10 @@ impl FaultEvent {
     /// Every accepted `after` value, for messages.
     pub fn allowed() -> String {
         let mut names: Vec<String> = Self::NAMED.iter().map(|(_, n)| (*n).to_owned()).collect();
-        let modes: Vec<&str> = (1..64)
-            .filter_map(fsw_interface::modes::mode_name)
+        let modes: Vec<&str> = fsw_interface::modes::MODE_NAMES
+            .iter()
+            .filter(|(code, _)| *code != fsw_interface::modes::MODE_NONE)
+            .map(|&(_, name)| name)
             .collect();
         names.push(format!("{FSW_MODE_PREFIX}<{}>", modes.join("|")));
         names.join(", ")

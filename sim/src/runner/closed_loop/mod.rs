@@ -936,7 +936,11 @@ impl<'a, L: PlantLink> Loop<'a, L> {
         if let Some(code) = mode
             && self.fault_events.2 != Some(code)
         {
-            self.faults.note_event(FaultEvent::FswMode(code));
+            // A trigger names a mode: the FSW's code counts by the FSW's own name.
+            let name = self.commands.mode_names().name(code);
+            if let Some(shared) = fsw_interface::modes::mode_code(&name) {
+                self.faults.note_event(FaultEvent::FswMode(shared));
+            }
             self.fault_events.2 = Some(code);
         }
         self.fault_events.0 = fired;
