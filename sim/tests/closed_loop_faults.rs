@@ -280,13 +280,16 @@ fn real_time_at_factor_ten_produces_timing_figures() {
     assert!(summary.deploy_time_s.is_some());
 }
 
+/// Events of one name as (t_s, detail).
+type TimedDetails = Vec<(f64, String)>;
+
 /// The `fault_start` events (time, detail) of a lockstep run of `text` whose
 /// test FSW answers the handshake as `edit` makes it, and its mode changes.
 fn fault_starts_and_mode_changes(
     text: &str,
     tag: &str,
     edit: fn(&mut fsw_interface::Handshake),
-) -> (Vec<(f64, String)>, Vec<(f64, String)>) {
+) -> (TimedDetails, TimedDetails) {
     let mut run = TestRun::new(text, tag);
     run.edit_handshake = edit;
     let (result, dir) = run.run(deploy_below());
@@ -296,7 +299,7 @@ fn fault_starts_and_mode_changes(
             .into_iter()
             .filter(|e| e.1 == name)
             .map(|e| (e.0, e.2))
-            .collect::<Vec<_>>()
+            .collect::<TimedDetails>()
     };
     (of("fault_start"), of("fsw_mode"))
 }
