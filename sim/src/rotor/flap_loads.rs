@@ -13,10 +13,9 @@
 //! moments of the elements inboard of the hinge, which are part of the hub; the shaft torque is
 //! that of the element tangential forces, as for rigid blades.
 
-use super::{LOOKUP_CHUNK, RotorModel, SectionRun, widen_reynolds};
-use crate::aero::SectionCoefficients;
-use crate::rotor::bet::AirConstants;
-use crate::rotor::fast_math::{atan2_finite, fast_atan2, wrap_once, wrap_pi};
+use super::RotorModel;
+use super::element_chunk::{ChunkScratch, StationFlow};
+use crate::rotor::fast_math::wrap_pi;
 use crate::rotor::flap::{
     Harmonics, RotorDofs, blade_flap, flap_accelerations, rotating_flap_acceleration,
     stop_moment_nm,
@@ -25,7 +24,6 @@ use crate::rotor::hub::FlapHub;
 use crate::rotor::inflow::pitt_peters::{InflowForcing, inflow_rates_mps2};
 use crate::rotor::inflow::uniform::solve_uniform_loads;
 use crate::rotor::kinematics::AzimuthKinematics;
-use crate::rotor::tip_loss::prandtl_loss_factor;
 use crate::rotor::{Inflow, InflowState, RotorError, RotorLoads, RotorOperatingPoint};
 use nalgebra::{SVector, Vector3};
 use std::f64::consts::TAU;
@@ -35,9 +33,9 @@ use std::f64::consts::TAU;
 pub struct RotorDynamics {
     hub: Option<FlapHub>,
     /// 1 for the nodes outboard of the flap hinge (they flap), 0 inboard.
-    flapping: Vec<f64>,
+    pub(super) flapping: Vec<f64>,
     /// `r - e` outboard of the hinge, 0 inboard, m.
-    flap_arm_m: Vec<f64>,
+    pub(super) flap_arm_m: Vec<f64>,
 }
 
 /// Loads and state rates of one evaluation of a rotor with its own states.
@@ -78,21 +76,6 @@ struct StationSums {
     /// Aerodynamic lift moment about the hub, per station, N m.
     lift_moment: Harmonics,
     reynolds_extremes: [f64; 2],
-}
-
-/// What one station needs besides the element data.
-#[derive(Clone, Copy, Debug)]
-struct StationFlow {
-    ut_hub_mps: f64,
-    ut_per_m_radps: f64,
-    up_hub_mps: f64,
-    up_per_m_radps: f64,
-    /// `beta (v . e_r)`, added outboard of the hinge, m/s.
-    up_coning_mps: f64,
-    /// `beta'`, rad/s.
-    flap_rate_radps: f64,
-    /// Pitch change outboard of the hinge from delta-3, rad.
-    pitch_change_rad: f64,
 }
 
 /// Revolutions after which the steady solve gives up.
@@ -371,6 +354,8 @@ impl RotorModel {
             lift_moment: Harmonics::default(),
             reynolds_extremes: [f64::INFINITY, 0.0],
         };
+        let theta0 = wrap_pi(op.collective_rad);
+        let mut scratch = ChunkScratch::new();
         for k in 0..stations {
             let (c, s) = (self.cos_psi[k], self.sin_psi[k]);
             let (beta, beta_rate) = match hub {
@@ -390,24 +375,14 @@ impl RotorModel {
                 pitch_change_rad: hub
                     .map_or(0.0, |h| -h.pitch_per_flap * (beta - h.params.precone_rad)),
             };
-            let mut acc = [0.0; 6];
-            for run in &self.section_runs {
-                let mut start = run.start;
-                while start < run.end {
-                    let end = run.end.min(start + LOOKUP_CHUNK);
-                    self.accumulate_flapping_chunk(
-                        op,
-                        &flow,
-                        &air,
-                        run,
-                        start..end,
-                        &mut acc,
-                        &mut sums.reynolds_extremes,
-                    );
-                    start = end;
-                }
-            }
-            let [f_n, f_t, r_f_t, f_n_flap, m_hinge, r_f_n_rigid] = acc;
+            let acc = self.accumulate_station::<true>(
+                theta0,
+                &flow,
+                &air,
+                &mut scratch,
+                &mut sums.reynolds_extremes,
+            );
+            let [f_n, f_t, r_f_n_rigid, r_f_t, f_n_flap, m_hinge] = acc;
             if !acc.iter().all(|x| x.is_finite()) {
                 return Err(RotorError::NonFiniteLoads {
                     r_m: self.geometry.radius_m,
@@ -433,77 +408,6 @@ impl RotorModel {
             }
         }
         Ok(sums)
-    }
-
-    /// Loads of nodes `range` at one station with flapping, added to
-    /// `acc = [sum fn, sum ft, sum r ft, sum fn outboard, sum (r - e) fn, sum r fn inboard]`
-    /// (trapezoid-weighted). Same arithmetic as the rigid rotor's loop plus the flap terms.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn accumulate_flapping_chunk(
-        &self,
-        op: &RotorOperatingPoint,
-        flow: &StationFlow,
-        air: &AirConstants,
-        run: &SectionRun,
-        range: std::ops::Range<usize>,
-        acc: &mut [f64; 6],
-        re_extremes: &mut [f64; 2],
-    ) {
-        let n = range.len();
-        let mut ut = [0.0; LOOKUP_CHUNK];
-        let mut up = [0.0; LOOKUP_CHUNK];
-        let mut speed = [0.0; LOOKUP_CHUNK];
-        let mut alpha = [0.0; LOOKUP_CHUNK];
-        let mut reynolds = [0.0; LOOKUP_CHUNK];
-        let theta0 = wrap_pi(op.collective_rad);
-        let r_m = &self.r_m[range.clone()];
-        let chord_m = &self.chord_m[range.clone()];
-        let twist_rad = &self.twist_wrapped_rad[range.clone()];
-        let flapping = &self.dynamics.flapping[range.clone()];
-        let arm_m = &self.dynamics.flap_arm_m[range.clone()];
-        for j in 0..n {
-            ut[j] = flow.ut_hub_mps + flow.ut_per_m_radps * r_m[j];
-            up[j] =
-                flow.up_hub_mps + flow.up_per_m_radps * r_m[j] + flapping[j] * flow.up_coning_mps
-                    - arm_m[j] * flow.flap_rate_radps;
-            speed[j] = (ut[j] * ut[j] + up[j] * up[j]).sqrt();
-            let theta = wrap_once(theta0 + twist_rad[j] + flapping[j] * flow.pitch_change_rad);
-            alpha[j] = wrap_once(theta + atan2_finite(up[j], ut[j]));
-            reynolds[j] = speed[j] * chord_m[j] * air.density_over_viscosity_spm2;
-        }
-        for &re in &reynolds[..n] {
-            widen_reynolds(re_extremes, re);
-        }
-        let mut loss = [1.0; LOOKUP_CHUNK];
-        if self.tip_loss {
-            let g = &self.geometry;
-            for j in 0..n {
-                loss[j] = prandtl_loss_factor(
-                    g.blades,
-                    g.radius_m,
-                    g.root_cutout_m,
-                    r_m[j],
-                    fast_atan2(up[j], ut[j]),
-                );
-            }
-        }
-        let mut coeffs = [SectionCoefficients { cl: 0.0, cd: 0.0 }; LOOKUP_CHUNK];
-        run.section
-            .coefficients_batch(&alpha[..n], &reynolds[..n], &mut coeffs[..n]);
-        let weight_m = &self.weight_m[range];
-        for j in 0..n {
-            let c = coeffs[j];
-            let q = air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j] * loss[j];
-            let f_n = q * (c.cl * ut[j] + c.cd * up[j]);
-            let f_t = q * (c.cl * up[j] - c.cd * ut[j]);
-            acc[0] += f_n;
-            acc[1] += f_t;
-            acc[2] += r_m[j] * f_t;
-            acc[3] += flapping[j] * f_n;
-            acc[4] += arm_m[j] * f_n;
-            acc[5] += (1.0 - flapping[j]) * r_m[j] * f_n;
-        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The rotor model: precomputed mesh, load integration (thesis Eqs. 9-12) and inflow coupling.
 
 use super::bet::{AirConstants, ElementSolution, element_loads};
-use super::fast_math::{atan2_finite, wrap_once, wrap_pi};
+use super::fast_math::wrap_pi;
 use super::inflow::bem::{BemElement, solve_bem_element};
 use super::inflow::uniform::solve_uniform_loads;
 use super::inflow::{Inflow, InflowState};
@@ -13,6 +13,8 @@ use nalgebra::Vector3;
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
+#[path = "element_chunk.rs"]
+mod element_chunk;
 #[path = "flap_loads.rs"]
 mod flap_loads;
 pub use flap_loads::{DynamicLoads, MIN_DYNAMIC_AZIMUTHS, SteadyRotor};
@@ -190,7 +192,7 @@ fn section_runs(sections: &[Arc<dyn SectionModel>]) -> Vec<SectionRun> {
 }
 
 /// Elements looked up together in the hot loop (stack buffers, no allocation).
-const LOOKUP_CHUNK: usize = 32;
+pub(super) const LOOKUP_CHUNK: usize = 32;
 
 #[derive(Clone, Copy, Debug)]
 struct Sums {
@@ -514,6 +516,8 @@ impl RotorModel {
         let air = op.air();
         let stations = if general { self.mesh.azimuths } else { 1 };
         let mut sums = Sums::default();
+        let theta0 = wrap_pi(op.collective_rad);
+        let mut scratch = element_chunk::ChunkScratch::new();
         for k in 0..stations {
             let (cos_psi, sin_psi) = (self.cos_psi[k], self.sin_psi[k]);
             let kin = AzimuthKinematics::new(
@@ -523,21 +527,21 @@ impl RotorModel {
                 cos_psi,
                 sin_psi,
             );
-            let up_hub_mps = kin.up_hub_mps - vi_mps;
-            let mut acc = [0.0; 4];
-            for run in &self.section_runs {
-                let mut start = run.start;
-                while start < run.end {
-                    let end = run.end.min(start + LOOKUP_CHUNK);
-                    let range = start..end;
-                    let extremes = &mut sums.reynolds_extremes;
-                    self.accumulate_chunk(
-                        op, &kin, up_hub_mps, &air, run, range, &mut acc, extremes,
-                    );
-                    start = end;
-                }
-            }
-            let [s_fn, s_ft, s_rfn, s_rft] = acc;
+            let flow = element_chunk::StationFlow {
+                ut_hub_mps: kin.ut_hub_mps,
+                ut_per_m_radps: kin.ut_per_m_radps,
+                up_hub_mps: kin.up_hub_mps - vi_mps,
+                up_per_m_radps: kin.up_per_m_radps,
+                ..Default::default()
+            };
+            let acc = self.accumulate_station::<false>(
+                theta0,
+                &flow,
+                &air,
+                &mut scratch,
+                &mut sums.reynolds_extremes,
+            );
+            let [s_fn, s_ft, s_rfn, s_rft, _, _] = acc;
             sums.force_n += Vector3::new(sin_psi * s_ft, -cos_psi * s_ft, s_fn);
             sums.moment_nm += Vector3::new(-sin_psi * s_rfn, cos_psi * s_rfn, s_rft);
         }
@@ -550,64 +554,6 @@ impl RotorModel {
             .chain(sums.moment_nm.iter())
             .all(|v| v.is_finite()))
         .then_some(sums)
-    }
-
-    /// Loads of nodes `range` (one section run) at one azimuth, added to
-    /// `acc = [sum fn, sum ft, sum r fn, sum r ft]` (trapezoid-weighted), and the chunk's
-    /// Reynolds numbers to `re_extremes` = [min, max] (min over elements with flow). Velocities
-    /// first, then one batched airfoil lookup, then the forces; an element with
-    /// U = 0 gets alpha = theta and zero dynamic pressure, so it adds nothing.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn accumulate_chunk(
-        &self,
-        op: &RotorOperatingPoint,
-        kin: &AzimuthKinematics,
-        up_hub_mps: f64,
-        air: &AirConstants,
-        run: &SectionRun,
-        range: std::ops::Range<usize>,
-        acc: &mut [f64; 4],
-        re_extremes: &mut [f64; 2],
-    ) {
-        let n = range.len();
-        let mut ut = [0.0; LOOKUP_CHUNK];
-        let mut up = [0.0; LOOKUP_CHUNK];
-        let mut speed = [0.0; LOOKUP_CHUNK];
-        let mut alpha = [0.0; LOOKUP_CHUNK];
-        let mut reynolds = [0.0; LOOKUP_CHUNK];
-        // Plain arrays in, plain arrays out, no branches: this loop vectorises.
-        let theta0 = wrap_pi(op.collective_rad);
-        let (r_m, chord_m, twist_rad) = (
-            &self.r_m[range.clone()],
-            &self.chord_m[range.clone()],
-            &self.twist_wrapped_rad[range.clone()],
-        );
-        for j in 0..n {
-            ut[j] = kin.ut_hub_mps + kin.ut_per_m_radps * r_m[j];
-            up[j] = up_hub_mps + kin.up_per_m_radps * r_m[j];
-            speed[j] = (ut[j] * ut[j] + up[j] * up[j]).sqrt();
-            let theta = wrap_once(theta0 + twist_rad[j]);
-            alpha[j] = wrap_once(theta + atan2_finite(up[j], ut[j]));
-            reynolds[j] = speed[j] * chord_m[j] * air.density_over_viscosity_spm2;
-        }
-        for &re in &reynolds[..n] {
-            widen_reynolds(re_extremes, re);
-        }
-        let mut coeffs = [crate::aero::SectionCoefficients { cl: 0.0, cd: 0.0 }; LOOKUP_CHUNK];
-        run.section
-            .coefficients_batch(&alpha[..n], &reynolds[..n], &mut coeffs[..n]);
-        let weight_m = &self.weight_m[range];
-        for j in 0..n {
-            let c = coeffs[j];
-            let q = air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j];
-            let f_n = q * (c.cl * ut[j] + c.cd * up[j]);
-            let f_t = q * (c.cl * up[j] - c.cd * ut[j]);
-            acc[0] += f_n;
-            acc[1] += f_t;
-            acc[2] += r_m[j] * f_n;
-            acc[3] += r_m[j] * f_t;
-        }
     }
 
     fn scale_sums(&self, mut sums: Sums, general: bool) -> Sums {

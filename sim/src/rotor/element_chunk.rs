@@ -1,0 +1,195 @@
+//! The blade-element hot loop shared by the rigid and the flapping rotor: the loads of a chunk
+//! of radial nodes at one azimuth station, velocities first, then one batched airfoil lookup,
+//! then the forces.
+//!
+//! One function serves both rotors; `FLAP` (a compile-time switch) adds the flap terms, so the
+//! rigid rotor's loop carries none of them. An element with `U = 0` gets `alpha = theta` and
+//! zero dynamic pressure, so it adds nothing.
+
+use super::{LOOKUP_CHUNK, RotorModel, SectionRun, widen_reynolds};
+use crate::aero::SectionCoefficients;
+use crate::rotor::bet::AirConstants;
+use crate::rotor::fast_math::{atan2_finite, fast_atan2, wrap_once};
+use crate::rotor::tip_loss::prandtl_loss_factor;
+
+/// The flow along the blade at one azimuth station: `U_t = ut_hub + ut_per_m r`,
+/// `U_p = up_hub + up_per_m r` (induced velocity included) plus, outboard of a flap hinge,
+/// the coning and flapping terms.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct StationFlow {
+    /// `U_t` at r = 0, m/s.
+    pub ut_hub_mps: f64,
+    /// dU_t/dr, rad/s.
+    pub ut_per_m_radps: f64,
+    /// `U_p` at r = 0 with the induced velocity, m/s.
+    pub up_hub_mps: f64,
+    /// dU_p/dr with the induced velocity's radial gradient, rad/s.
+    pub up_per_m_radps: f64,
+    /// `beta (v . e_r)`, added outboard of the hinge, m/s.
+    pub up_coning_mps: f64,
+    /// `beta'`, rad/s.
+    pub flap_rate_radps: f64,
+    /// Pitch change outboard of the hinge from delta-3, rad.
+    pub pitch_change_rad: f64,
+}
+
+/// Sums of one station, trapezoid-weighted:
+/// `[sum fn, sum ft, sum r fn (inboard of the hinge only when flapping), sum r ft,
+/// sum fn outboard, sum (r - e) fn]` (the last two only when flapping).
+pub(super) type ChunkSums = [f64; 6];
+
+/// Per-element buffers of one chunk, reused over the chunks and stations of an evaluation
+/// (stack memory, initialised once per evaluation).
+pub(super) struct ChunkScratch {
+    ut: [f64; LOOKUP_CHUNK],
+    up: [f64; LOOKUP_CHUNK],
+    speed: [f64; LOOKUP_CHUNK],
+    alpha: [f64; LOOKUP_CHUNK],
+    reynolds: [f64; LOOKUP_CHUNK],
+    loss: [f64; LOOKUP_CHUNK],
+    coeffs: [SectionCoefficients; LOOKUP_CHUNK],
+}
+
+impl ChunkScratch {
+    /// Zeroed buffers.
+    #[inline(always)]
+    pub(super) fn new() -> Self {
+        Self {
+            ut: [0.0; LOOKUP_CHUNK],
+            up: [0.0; LOOKUP_CHUNK],
+            speed: [0.0; LOOKUP_CHUNK],
+            alpha: [0.0; LOOKUP_CHUNK],
+            reynolds: [0.0; LOOKUP_CHUNK],
+            loss: [1.0; LOOKUP_CHUNK],
+            coeffs: [SectionCoefficients { cl: 0.0, cd: 0.0 }; LOOKUP_CHUNK],
+        }
+    }
+}
+
+impl RotorModel {
+    /// Adds the loads of every node at one station to `acc` and their Reynolds numbers to
+    /// `re_extremes` = [min over elements with flow, max]. `theta0_rad` is the collective wrapped
+    /// to (-pi, pi].
+    #[inline(always)]
+    pub(super) fn accumulate_station<const FLAP: bool>(
+        &self,
+        theta0_rad: f64,
+        flow: &StationFlow,
+        air: &AirConstants,
+        scratch: &mut ChunkScratch,
+        re_extremes: &mut [f64; 2],
+    ) -> ChunkSums {
+        let mut acc = [0.0; 6];
+        for run in &self.section_runs {
+            let mut start = run.start;
+            while start < run.end {
+                let end = run.end.min(start + LOOKUP_CHUNK);
+                self.accumulate_chunk::<FLAP>(
+                    theta0_rad,
+                    flow,
+                    air,
+                    run,
+                    start..end,
+                    scratch,
+                    &mut acc,
+                    re_extremes,
+                );
+                start = end;
+            }
+        }
+        acc
+    }
+
+    /// Loads of nodes `range` (one section run) at one station, added to `acc`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn accumulate_chunk<const FLAP: bool>(
+        &self,
+        theta0_rad: f64,
+        flow: &StationFlow,
+        air: &AirConstants,
+        run: &SectionRun,
+        range: std::ops::Range<usize>,
+        scratch: &mut ChunkScratch,
+        acc: &mut ChunkSums,
+        re_extremes: &mut [f64; 2],
+    ) {
+        let n = range.len();
+        let ChunkScratch {
+            ut,
+            up,
+            speed,
+            alpha,
+            reynolds,
+            loss,
+            coeffs,
+        } = scratch;
+        let r_m = &self.r_m[range.clone()];
+        let chord_m = &self.chord_m[range.clone()];
+        let twist_rad = &self.twist_wrapped_rad[range.clone()];
+        // Rigid blades carry no per-node flap data.
+        let (flapping, arm_m): (&[f64], &[f64]) = if FLAP {
+            (
+                &self.dynamics.flapping[range.clone()],
+                &self.dynamics.flap_arm_m[range.clone()],
+            )
+        } else {
+            (&[], &[])
+        };
+        // Plain arrays in, plain arrays out, no branches: this loop vectorises.
+        for j in 0..n {
+            ut[j] = flow.ut_hub_mps + flow.ut_per_m_radps * r_m[j];
+            let theta = if FLAP {
+                up[j] = flow.up_hub_mps
+                    + flow.up_per_m_radps * r_m[j]
+                    + flapping[j] * flow.up_coning_mps
+                    - arm_m[j] * flow.flap_rate_radps;
+                wrap_once(theta0_rad + twist_rad[j] + flapping[j] * flow.pitch_change_rad)
+            } else {
+                up[j] = flow.up_hub_mps + flow.up_per_m_radps * r_m[j];
+                wrap_once(theta0_rad + twist_rad[j])
+            };
+            speed[j] = (ut[j] * ut[j] + up[j] * up[j]).sqrt();
+            alpha[j] = wrap_once(theta + atan2_finite(up[j], ut[j]));
+            reynolds[j] = speed[j] * chord_m[j] * air.density_over_viscosity_spm2;
+        }
+        for &re in &reynolds[..n] {
+            widen_reynolds(re_extremes, re);
+        }
+        if self.tip_loss {
+            let g = &self.geometry;
+            for j in 0..n {
+                loss[j] = prandtl_loss_factor(
+                    g.blades,
+                    g.radius_m,
+                    g.root_cutout_m,
+                    r_m[j],
+                    fast_atan2(up[j], ut[j]),
+                );
+            }
+        }
+        run.section
+            .coefficients_batch(&alpha[..n], &reynolds[..n], &mut coeffs[..n]);
+        let weight_m = &self.weight_m[range];
+        for j in 0..n {
+            let c = coeffs[j];
+            let q = if self.tip_loss {
+                air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j] * loss[j]
+            } else {
+                air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j]
+            };
+            let f_n = q * (c.cl * ut[j] + c.cd * up[j]);
+            let f_t = q * (c.cl * up[j] - c.cd * ut[j]);
+            acc[0] += f_n;
+            acc[1] += f_t;
+            acc[3] += r_m[j] * f_t;
+            if FLAP {
+                acc[2] += (1.0 - flapping[j]) * r_m[j] * f_n;
+                acc[4] += flapping[j] * f_n;
+                acc[5] += arm_m[j] * f_n;
+            } else {
+                acc[2] += r_m[j] * f_n;
+            }
+        }
+    }
+}
