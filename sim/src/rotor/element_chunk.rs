@@ -33,6 +33,65 @@ pub(super) struct StationFlow {
     pub pitch_change_rad: f64,
 }
 
+/// SIMD width the velocity loop is padded to (4 f64 lanes of AVX2).
+const LANES: usize = 4;
+
+/// The per-node data of the hot loop, structure of arrays, each padded with `LANES - 1` copies
+/// of the tip node so that a chunk's velocity loop can always run over a whole number of lanes
+/// (no scalar remainder). A padded lane of a chunk is a real node of the same station (the next
+/// chunk's, or a copy of the tip), so its Reynolds number is one the station has anyway.
+#[derive(Clone, Debug, Default)]
+pub(super) struct HotNodes {
+    r_m: Vec<f64>,
+    chord_m: Vec<f64>,
+    /// Twist offset wrapped to (-pi, pi], rad.
+    twist_wrapped_rad: Vec<f64>,
+    /// Trapezoid weight, m.
+    weight_m: Vec<f64>,
+    /// 1 for the nodes outboard of the flap hinge (they flap), 0 inboard or for rigid blades.
+    flapping: Vec<f64>,
+    /// `r - e` outboard of the hinge, 0 inboard or for rigid blades, m.
+    flap_arm_m: Vec<f64>,
+}
+
+impl HotNodes {
+    /// Padded node data from the nodes' radius, chord, twist offset and weight;
+    /// `hinge_offset_m` is the flap hinge's radius for flapping blades.
+    pub(super) fn new(
+        r_m: &[f64],
+        chord_m: &[f64],
+        twist_rad: &[f64],
+        weight_m: &[f64],
+        hinge_offset_m: Option<f64>,
+    ) -> Self {
+        let pad = |v: Vec<f64>| {
+            let last = v.last().copied().unwrap_or(0.0);
+            let mut v = v;
+            v.extend(std::iter::repeat_n(last, LANES - 1));
+            v
+        };
+        let flapping = r_m
+            .iter()
+            .map(|&r| hinge_offset_m.map_or(0.0, |e| f64::from(r > e)))
+            .collect();
+        let flap_arm_m = r_m
+            .iter()
+            .map(|&r| hinge_offset_m.map_or(0.0, |e| (r - e).max(0.0)))
+            .collect();
+        Self {
+            r_m: pad(r_m.to_vec()),
+            chord_m: pad(chord_m.to_vec()),
+            twist_wrapped_rad: pad(twist_rad
+                .iter()
+                .map(|&t| crate::aero::wrap_angle_rad(t))
+                .collect()),
+            weight_m: pad(weight_m.to_vec()),
+            flapping: pad(flapping),
+            flap_arm_m: pad(flap_arm_m),
+        }
+    }
+}
+
 /// Sums of one station, trapezoid-weighted:
 /// `[sum fn, sum ft, sum r fn (inboard of the hinge only when flapping), sum r ft,
 /// sum fn outboard, sum (r - e) fn]` (the last two only when flapping).
@@ -115,6 +174,9 @@ impl RotorModel {
         re_extremes: &mut [f64; 2],
     ) {
         let n = range.len();
+        // Whole lanes (n <= LOOKUP_CHUNK, a multiple of LANES).
+        let lanes = n.div_ceil(LANES) * LANES;
+        let padded = range.start..range.start + lanes;
         let ChunkScratch {
             ut,
             up,
@@ -124,20 +186,21 @@ impl RotorModel {
             loss,
             coeffs,
         } = scratch;
-        let r_m = &self.r_m[range.clone()];
-        let chord_m = &self.chord_m[range.clone()];
-        let twist_rad = &self.twist_wrapped_rad[range.clone()];
-        // Rigid blades carry no per-node flap data.
-        let (flapping, arm_m): (&[f64], &[f64]) = if FLAP {
-            (
-                &self.dynamics.flapping[range.clone()],
-                &self.dynamics.flap_arm_m[range.clone()],
-            )
-        } else {
-            (&[], &[])
-        };
+        let nodes = &self.nodes;
+        let r_m = &nodes.r_m[padded.clone()];
+        let chord_m = &nodes.chord_m[padded.clone()];
+        let twist_rad = &nodes.twist_wrapped_rad[padded.clone()];
+        let flapping = &nodes.flapping[padded.clone()];
+        let arm_m = &nodes.flap_arm_m[padded];
+        let (ut, up, speed, alpha, reynolds) = (
+            &mut ut[..lanes],
+            &mut up[..lanes],
+            &mut speed[..lanes],
+            &mut alpha[..lanes],
+            &mut reynolds[..lanes],
+        );
         // Plain arrays in, plain arrays out, no branches: this loop vectorises.
-        for j in 0..n {
+        for j in 0..lanes {
             ut[j] = flow.ut_hub_mps + flow.ut_per_m_radps * r_m[j];
             let theta = if FLAP {
                 up[j] = flow.up_hub_mps
@@ -153,7 +216,7 @@ impl RotorModel {
             alpha[j] = wrap_once(theta + atan2_finite(up[j], ut[j]));
             reynolds[j] = speed[j] * chord_m[j] * air.density_over_viscosity_spm2;
         }
-        for &re in &reynolds[..n] {
+        for &re in reynolds.iter() {
             widen_reynolds(re_extremes, re);
         }
         if self.tip_loss {
@@ -170,7 +233,7 @@ impl RotorModel {
         }
         run.section
             .coefficients_batch(&alpha[..n], &reynolds[..n], &mut coeffs[..n]);
-        let weight_m = &self.weight_m[range];
+        let weight_m = &nodes.weight_m[range];
         for j in 0..n {
             let c = coeffs[j];
             let q = if self.tip_loss {

@@ -14,7 +14,7 @@
 //! that of the element tangential forces, as for rigid blades.
 
 use super::RotorModel;
-use super::element_chunk::{ChunkScratch, StationFlow};
+use super::element_chunk::{ChunkScratch, HotNodes, StationFlow};
 use crate::rotor::fast_math::wrap_pi;
 use crate::rotor::flap::{
     Harmonics, RotorDofs, blade_flap, flap_accelerations, rotating_flap_acceleration,
@@ -28,14 +28,10 @@ use crate::rotor::{Inflow, InflowState, RotorError, RotorLoads, RotorOperatingPo
 use nalgebra::{SVector, Vector3};
 use std::f64::consts::TAU;
 
-/// The flapping hub of a rotor and its per-node data (none: rigid blades).
+/// The flapping hub of a rotor (none: rigid blades); its per-node data are in [`HotNodes`].
 #[derive(Clone, Debug, Default)]
 pub struct RotorDynamics {
     hub: Option<FlapHub>,
-    /// 1 for the nodes outboard of the flap hinge (they flap), 0 inboard.
-    pub(super) flapping: Vec<f64>,
-    /// `r - e` outboard of the hinge, 0 inboard, m.
-    pub(super) flap_arm_m: Vec<f64>,
 }
 
 /// Loads and state rates of one evaluation of a rotor with its own states.
@@ -89,7 +85,7 @@ impl RotorModel {
     /// This rotor with a flapping hub (`None`: rigid blades). Blade-element momentum inflow is
     /// not available with flapping blades, and flapping needs at least 4 azimuth stations.
     pub fn with_hub(mut self, hub: Option<FlapHub>) -> Result<Self, RotorError> {
-        if let Some(h) = &hub {
+        if hub.is_some() {
             if self.inflow == Inflow::Bem {
                 return Err(RotorError::InvalidGeometry {
                     field: "inflow",
@@ -104,19 +100,16 @@ impl RotorModel {
                     reason: "at least 4 with a flapping hub",
                 });
             }
-            let e = h.params.hinge_offset_m;
-            self.dynamics = RotorDynamics {
-                flapping: self.r_m.iter().map(|&r| f64::from(r > e)).collect(),
-                flap_arm_m: self.r_m.iter().map(|&r| (r - e).max(0.0)).collect(),
-                hub,
-            };
-        } else {
-            self.dynamics = RotorDynamics {
-                flapping: vec![0.0; self.r_m.len()],
-                flap_arm_m: vec![0.0; self.r_m.len()],
-                hub: None,
-            };
         }
+        let hinge_offset_m = hub.as_ref().map(|h| h.params.hinge_offset_m);
+        self.nodes = HotNodes::new(
+            &self.r_m,
+            &self.chord_m,
+            &self.twist_rad,
+            &self.weight_m,
+            hinge_offset_m,
+        );
+        self.dynamics = RotorDynamics { hub };
         Ok(self)
     }
 

@@ -154,8 +154,8 @@ pub struct RotorModel {
     r_m: Vec<f64>,
     chord_m: Vec<f64>,
     twist_rad: Vec<f64>,
-    /// `twist_rad` wrapped to (-pi, pi], for the branch-free hot loop.
-    twist_wrapped_rad: Vec<f64>,
+    /// The per-node data of the hot loop, padded (see [`element_chunk::HotNodes`]).
+    nodes: element_chunk::HotNodes,
     weight_m: Vec<f64>,
     sections: Vec<Arc<dyn SectionModel>>,
     /// Maximal runs of consecutive nodes sharing one section model.
@@ -275,13 +275,12 @@ impl RotorModel {
         let psi_rad: Vec<f64> = (0..mesh.azimuths)
             .map(|k| TAU * k as f64 / mesh.azimuths as f64)
             .collect();
+        let chord_m: Vec<f64> = r_m.iter().map(|&r| geometry.chord_m(r)).collect();
+        let twist_rad: Vec<f64> = r_m.iter().map(|&r| geometry.twist_offset_rad(r)).collect();
         Ok(Self {
-            chord_m: r_m.iter().map(|&r| geometry.chord_m(r)).collect(),
-            twist_rad: r_m.iter().map(|&r| geometry.twist_offset_rad(r)).collect(),
-            twist_wrapped_rad: r_m
-                .iter()
-                .map(|&r| crate::aero::wrap_angle_rad(geometry.twist_offset_rad(r)))
-                .collect(),
+            nodes: element_chunk::HotNodes::new(&r_m, &chord_m, &twist_rad, &weight_m, None),
+            chord_m,
+            twist_rad,
             cos_psi: psi_rad.iter().map(|p| p.cos()).collect(),
             sin_psi: psi_rad.iter().map(|p| p.sin()).collect(),
             geometry,
