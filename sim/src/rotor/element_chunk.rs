@@ -6,7 +6,7 @@
 //! rigid rotor's loop carries none of them. An element with `U = 0` gets `alpha = theta` and
 //! zero dynamic pressure, so it adds nothing.
 
-use super::{LOOKUP_CHUNK, RotorModel, SectionRun, widen_reynolds};
+use super::{LOOKUP_CHUNK, RotorModel, SectionRun};
 use crate::aero::SectionCoefficients;
 use crate::rotor::bet::AirConstants;
 use crate::rotor::fast_math::{atan2_finite, fast_atan2, wrap_once};
@@ -177,6 +177,7 @@ impl RotorModel {
         // Whole lanes (n <= LOOKUP_CHUNK, a multiple of LANES).
         let lanes = n.div_ceil(LANES) * LANES;
         let padded = range.start..range.start + lanes;
+        let padded_weights = padded.clone();
         let ChunkScratch {
             ut,
             up,
@@ -216,9 +217,7 @@ impl RotorModel {
             alpha[j] = wrap_once(theta + atan2_finite(up[j], ut[j]));
             reynolds[j] = speed[j] * chord_m[j] * air.density_over_viscosity_spm2;
         }
-        for &re in reynolds.iter() {
-            widen_reynolds(re_extremes, re);
-        }
+        widen_reynolds_lanes(re_extremes, reynolds);
         if self.tip_loss {
             let g = &self.geometry;
             for j in 0..n {
@@ -233,26 +232,56 @@ impl RotorModel {
         }
         run.section
             .coefficients_batch(&alpha[..n], &reynolds[..n], &mut coeffs[..n]);
-        let weight_m = &nodes.weight_m[range];
-        for j in 0..n {
-            let c = coeffs[j];
-            let q = if self.tip_loss {
-                air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j] * loss[j]
-            } else {
-                air.half_density_kgpm3 * chord_m[j] * speed[j] * weight_m[j]
-            };
-            let f_n = q * (c.cl * ut[j] + c.cd * up[j]);
-            let f_t = q * (c.cl * up[j] - c.cd * ut[j]);
-            acc[0] += f_n;
-            acc[1] += f_t;
-            acc[3] += r_m[j] * f_t;
-            if FLAP {
-                acc[2] += (1.0 - flapping[j]) * r_m[j] * f_n;
-                acc[4] += flapping[j] * f_n;
-                acc[5] += arm_m[j] * f_n;
-            } else {
-                acc[2] += r_m[j] * f_n;
+        let weight_m = &nodes.weight_m[padded_weights];
+        // Lane-wise partial sums over whole lanes; the lanes past `n` get weight 0 (their
+        // coefficients are finite leftovers of earlier lookups), so they add exactly 0.
+        let mut part = [[0.0; LANES]; 6];
+        for block in 0..lanes / LANES {
+            let o = block * LANES;
+            let lane = |v: &[f64]| -> [f64; LANES] { std::array::from_fn(|l| v[o + l]) };
+            let (ut, up, speed, loss) = (lane(ut), lane(up), lane(speed), lane(loss));
+            let (r, chord, weight) = (lane(r_m), lane(chord_m), lane(weight_m));
+            let (flapping, arm) = (lane(flapping), lane(arm_m));
+            let c: [SectionCoefficients; LANES] = std::array::from_fn(|l| coeffs[o + l]);
+            for l in 0..LANES {
+                let w = if o + l < n { weight[l] } else { 0.0 };
+                // `loss` is 1 without tip loss, which leaves q's bits unchanged.
+                let q = air.half_density_kgpm3 * chord[l] * speed[l] * w * loss[l];
+                let f_n = q * (c[l].cl * ut[l] + c[l].cd * up[l]);
+                let f_t = q * (c[l].cl * up[l] - c[l].cd * ut[l]);
+                part[0][l] += f_n;
+                part[1][l] += f_t;
+                part[3][l] += r[l] * f_t;
+                if FLAP {
+                    part[2][l] += (1.0 - flapping[l]) * r[l] * f_n;
+                    part[4][l] += flapping[l] * f_n;
+                    part[5][l] += arm[l] * f_n;
+                } else {
+                    part[2][l] += r[l] * f_n;
+                }
             }
         }
+        for (a, p) in acc.iter_mut().zip(&part) {
+            *a += (p[0] + p[1]) + (p[2] + p[3]);
+        }
     }
+}
+
+/// `extremes` = [min over the elements with flow (Re > 0), max] widened by `reynolds`, lane by
+/// lane (a multiple of [`LANES`] values; min and max are exact, so the order does not matter).
+#[inline(always)]
+fn widen_reynolds_lanes(extremes: &mut [f64; 2], reynolds: &[f64]) {
+    let mut lo = [extremes[0]; LANES];
+    let mut hi = [extremes[1]; LANES];
+    for block in reynolds.chunks_exact(LANES) {
+        for l in 0..LANES {
+            let re = block[l];
+            let for_min = if re > 0.0 { re } else { f64::INFINITY };
+            lo[l] = if for_min < lo[l] { for_min } else { lo[l] };
+            // A NaN Re leaves the maximum as it is (as f64::max does).
+            hi[l] = if re > hi[l] { re } else { hi[l] };
+        }
+    }
+    extremes[0] = lo.into_iter().fold(extremes[0], f64::min);
+    extremes[1] = hi.into_iter().fold(extremes[1], f64::max);
 }
