@@ -75,6 +75,8 @@ mod rotor_flap;
 mod rotor_flap_scenario;
 #[path = "rotor_geometry_mass.rs"]
 mod rotor_geometry_mass;
+#[path = "rotor_hot_path.rs"]
+mod rotor_hot_path;
 #[path = "rotor_inflow.rs"]
 mod rotor_inflow;
 #[path = "runner.rs"]
