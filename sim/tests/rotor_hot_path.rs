@@ -156,7 +156,10 @@ fn assert_close(loads: &RotorLoads, expected: [f64; 4], case: &str) {
     ];
     // Relative to the size of the loads (an in-plane force or the torque may be near zero).
     let scale = expected.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    assert!(scale > 1.0, "{case}: loads too small to compare: {expected:?}");
+    assert!(
+        scale > 1.0,
+        "{case}: loads too small to compare: {expected:?}"
+    );
     for (name, g, e) in ["F_x", "F_y", "F_z", "Q"]
         .iter()
         .zip(got)
@@ -199,6 +202,10 @@ fn flapping_blades_match_the_reference_loop() {
             .dynamic_loads(op, &dofs, &mut InflowState::default(), 1.0)
             .unwrap()
             .loads;
-        assert_close(&loads, reference(op, Some(&dofs)), &format!("flapping case {k}"));
+        assert_close(
+            &loads,
+            reference(op, Some(&dofs)),
+            &format!("flapping case {k}"),
+        );
     }
 }
