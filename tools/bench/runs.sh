@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Whole-process speed of the simulator: the real-time factors of the baseline
-# descent (closed loop over shm and inproc, open loop), median of RUNS runs,
-# and the lockstep round trip of `sim latency`, printed as a Markdown table.
+# Speed of the simulator, as the speed issue's table has it: the real-time
+# factors of the baseline descent (closed loop over shm and inproc, open
+# loop), median of RUNS runs; the lockstep round trip of `sim latency`; the
+# criterion benches of BEM, of one blade element and of the shm link against
+# raw iceoryx2; with REALTIME_S, one --realtime 1 run (pinned and SCHED_FIFO
+# where permitted). Markdown tables on stdout, the summary table last.
 #
 #   tools/bench/runs.sh                 # RUNS=5, release build of the workspace
 #   RUNS=3 SIM=path/to/sim tools/bench/runs.sh
 #   REALTIME_S=20 tools/bench/runs.sh   # also one --realtime 1 run of 20 s of sim
+#   BENCHES=0 tools/bench/runs.sh       # without the criterion benches
 #
 # Wall time is what a user waits for; CPU time (user + sys of the process tree,
 # the FSW child included) shows the work done when other programs share the
@@ -58,8 +62,24 @@ run_case() {
     local wall cpu
     wall=$(median "${walls[@]}")
     cpu=$(median "${cpus[@]}")
+    local factor
+    factor=$(median "${factors[@]}")
     printf '| %s | %.1f | %s | %s | %.0fx | %.0fx |\n' "$label" "$sim_s" "$wall" "$cpu" \
-        "$(median "${factors[@]}")" "$(awk -v s="$sim_s" -v c="$cpu" 'BEGIN { print (c > 0 ? s / c : 0) }')"
+        "$factor" "$(awk -v s="$sim_s" -v c="$cpu" 'BEGIN { print (c > 0 ? s / c : 0) }')"
+    echo "$factor" >"$work/factor_$2"
+}
+
+# Median time of criterion bench $2 (an exact name) of bench target $1 in
+# package $3, in ns (criterion's middle estimate).
+bench_ns() {
+    cargo bench --quiet -p "$3" --bench "$1" -- --warm-up-time 1 --measurement-time 3 \
+        "^$2\$" 2>/dev/null | awk '
+        /time:/ {
+            gsub(/\[|\]/, "")
+            for (i = 1; i <= NF; i++) if ($i == "time:") { v = $(i + 3); u = $(i + 4) }
+            f = (u == "ns") ? 1 : (u == "µs" || u == "us") ? 1e3 : (u == "ms") ? 1e6 : (u == "ps") ? 1e-3 : 1e9
+            printf "%.6g\n", v * f
+        }' | head -n 1
 }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load average $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -70,6 +90,9 @@ echo "|---|---|---|---|---|---|"
 run_case "closed loop, shm, lockstep" --transport shm
 run_case "closed loop, inproc, lockstep" --transport inproc
 run_case "open loop (--fsw none)" --fsw none
+shm_factor=$(cat "$work/factor_shm")
+inproc_factor=$(cat "$work/factor_inproc")
+open_factor=$(cat "$work/factor_none")
 echo
 echo "| sim latency (5000 frames) | p50 us | p99 us |"
 echo "|---|---|---|"
@@ -84,14 +107,43 @@ for transport in shm inproc; do
         echo "| $transport, --wait $wait | $(median "${p50s[@]}") | $(median "${p99s[@]}") |"
     done
 done
+bem="not run" bet="not run" link="not run"
+if [[ "${BENCHES:-1}" != 0 ]]; then
+    bem_ns=$(bench_ns rotor_bem rotor_bem/ccblade_rotor_tip_hub_loss sim)
+    bet_ns=$(bench_ns blade_element bet_general_none/16x20 sim)
+    shm_ns=$(bench_ns latency latency/shm_spin fsw_interface)
+    raw_ns=$(bench_ns latency latency/raw_iceoryx2 fsw_interface)
+    bem=$(awk -v t="$bem_ns" 'BEGIN { printf "%.2f us per evaluation", t / 1e3 }')
+    bet=$(awk -v t="$bet_ns" 'BEGIN { printf "%.1f ns per element (16x20 in %.2f us)", t / 320, t / 1e3 }')
+    link=$(awk -v s="$shm_ns" -v r="$raw_ns" 'BEGIN { printf "%.2fx (%.2f us against %.2f us)", s / r, s / 1e3, r / 1e3 }')
+fi
+realtime="not run (set REALTIME_S)"
 if [[ -n "${REALTIME_S:-}" ]]; then
     out="$work/rt"
-    "$SIM" run "$SCENARIO" --out "$out" --quiet --realtime 1 --t-end "$REALTIME_S" >/dev/null 2>&1
+    rt_args=(--realtime 1 --t-end "$REALTIME_S" --rt-sched)
+    if [[ $(nproc) -ge 2 ]]; then
+        rt_args+=(--cpus 0,1)
+    fi
+    "$SIM" run "$SCENARIO" --out "$out" --quiet "${rt_args[@]}" >/dev/null 2>"$work/rt_notes" || true
     frames=$(field "$out/summary.json" frames)
     misses=$(field "$out/summary.json" deadline_misses)
     steps=$(field "$out/summary.json" steps)
+    rtt=$(grep -o '"p50": [0-9.]*' "$out/summary.json" | head -n 1 | awk '{ print $2 }')
+    share=$(awk -v m="$misses" -v s="$steps" 'BEGIN { printf "%.3f", 100 * m / s }')
     echo
-    echo "| --realtime 1, ${REALTIME_S} s of sim | steps | deadline misses | frames | RTT p50 us |"
+    echo "| --realtime 1 ${rt_args[*]:2}, ${REALTIME_S} s of sim | steps | deadline misses | frames | RTT p50 us |"
     echo "|---|---|---|---|---|"
-    echo "| one run | $steps | $misses ($(awk -v m="$misses" -v s="$steps" 'BEGIN { printf "%.3f", 100 * m / s }') %) | $frames | $(grep -o '"p50": [0-9.]*' "$out/summary.json" | head -n 1 | awk '{ print $2 }') |"
+    echo "| one run | $steps | $misses ($share %) | $frames | $rtt |"
+    sed 's/^/    /' "$work/rt_notes"
+    realtime="$misses of $steps steps ($share %), RTT p50 $rtt us"
 fi
+echo
+echo "| case | measured | target |"
+echo "|---|---|---|"
+echo "| closed loop, shm, lockstep (baseline) | ${shm_factor}x real time | >= 800x |"
+echo "| same with --transport inproc | ${inproc_factor}x | at least as fast as shm |"
+echo "| open loop (--fsw none) | ${open_factor}x | >= 1000x |"
+echo "| BEM, rotor_bem/ccblade_rotor_tip_hub_loss | $bem | <= 1.6 us |"
+echo "| blade element, bet_general_none | $bet | <= 5 ns |"
+echo "| latency/shm_spin over latency/raw_iceoryx2 | $link | <= 1.2x |"
+echo "| --realtime 1 deadline misses | $realtime | <= 0.01 % |"
