@@ -262,3 +262,15 @@ fn a_device_as_polar_file_exits_2_saying_so() {
         &["`rotor.polar_file`", "/dev/zero", "device or special file"],
     );
 }
+
+#[test]
+fn bad_cpu_placement_exits_2_naming_the_flag_and_the_allowed_cpus() {
+    let baseline = scenario("baseline.toml");
+    let (output, out) = run_into_fresh(&baseline, "cpus_out_of_range", &["--cpus", "0,99999"]);
+    assert_usage_error(&output, &["--cpus 0,99999", "CPU 99999", "allowed CPUs: "]);
+    assert!(!out.exists(), "no outputs for a bad flag");
+    let (output, _) = run_into_fresh(&baseline, "cpus_one_number", &["--cpus", "0"]);
+    assert_usage_error(&output, &["--cpus 0", "PLANT,FSW", "allowed CPUs: "]);
+    let (output, _) = run_into_fresh(&baseline, "rt_sched_lockstep", &["--rt-sched"]);
+    assert_usage_error(&output, &["--rt-sched", "--realtime"]);
+}
