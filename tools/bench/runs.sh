@@ -119,7 +119,10 @@ if [[ "${BENCHES:-1}" != 0 ]]; then
 fi
 realtime="not run (set REALTIME_S)"
 if [[ -n "${REALTIME_S:-}" ]]; then
-    out="$work/rt"
+    # Outputs on tmpfs where there is one: under other programs' disk writes a
+    # write(2) of the telemetry can block for milliseconds (docs/realtime.md).
+    rt_dir=$(mktemp -d -p /dev/shm 2>/dev/null || mktemp -d -p "$work")
+    out="$rt_dir/rt"
     rt_args=(--realtime 1 --t-end "$REALTIME_S" --rt-sched)
     if [[ $(nproc) -ge 2 ]]; then
         rt_args+=(--cpus 0,1)
@@ -136,6 +139,7 @@ if [[ -n "${REALTIME_S:-}" ]]; then
     echo "| one run | $steps | $misses ($share %) | $frames | $rtt |"
     sed 's/^/    /' "$work/rt_notes"
     realtime="$misses of $steps steps ($share %), RTT p50 $rtt us"
+    rm -rf "$rt_dir"
 fi
 echo
 echo "| case | measured | target |"
