@@ -140,6 +140,20 @@ pub fn set_fifo_scheduling(pid: Option<u32>) -> std::io::Result<()> {
     }
 }
 
+/// Puts the calling thread under the normal scheduler (`SCHED_OTHER`), e.g.
+/// a helper thread started by a `SCHED_FIFO` thread, which inherits its policy.
+pub fn set_normal_scheduling() -> std::io::Result<()> {
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: as in `set_fifo_scheduling`; pid 0 is the calling thread.
+    #[allow(unsafe_code)]
+    let rc = unsafe { libc::sched_setscheduler(0, libc::SCHED_OTHER, &param) };
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
 /// True when the calling thread runs under `SCHED_FIFO`.
 pub fn current_thread_is_fifo() -> bool {
     // SAFETY: takes and returns plain integers; pid 0 is the calling thread.

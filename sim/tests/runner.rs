@@ -57,6 +57,35 @@ fn the_files_and_the_memory_recorders_give_the_same_bytes() {
 }
 
 #[test]
+fn a_closed_loop_run_through_the_writer_thread_gives_the_memory_recorders_bytes() {
+    // Lockstep, in-process FSW: the same run twice, once formatted on the
+    // plant thread (memory), once through the files' writer thread.
+    let sc = scenario(&short(3.0));
+    let dir = out_dir("recorder-closed-loop");
+    let files = sim::runner::run(&sc, &options(&dir, LoopMode::Lockstep)).unwrap();
+    let memory = sim::runner::run(
+        &sc,
+        &RunOptions {
+            recording: Recording::Memory,
+            ..options(&dir, LoopMode::Lockstep)
+        },
+    )
+    .unwrap();
+    let recorded = memory.recorded.expect("rows in memory");
+    assert!(recorded.telemetry.len() > 1000 && recorded.timing.len() > 100);
+    assert_eq!(files.summary.telemetry_rows, memory.summary.telemetry_rows);
+    let read = |name| std::fs::read_to_string(dir.join(name)).unwrap();
+    assert!(read("telemetry.csv") == recorded.telemetry_csv(), "telemetry differs");
+    assert!(read("events.csv") == recorded.events_csv(), "events differ");
+    // timing.csv holds wall-clock stamps: the same frames, one line each.
+    let timing = read("timing.csv");
+    assert_eq!(timing.lines().count(), 1 + recorded.timing.len());
+    for (line, row) in timing.lines().skip(1).zip(&recorded.timing) {
+        assert!(line.starts_with(&format!("{},{},", row.seq, row.sim_time_s)));
+    }
+}
+
+#[test]
 fn the_summary_only_recorder_writes_nothing() {
     let sc = scenario(&short(0.5));
     let report = sim::runner::run(&sc, &open_options(Recording::SummaryOnly)).unwrap();
