@@ -75,7 +75,10 @@ fn a_closed_loop_run_through_the_writer_thread_gives_the_memory_recorders_bytes(
     assert!(recorded.telemetry.len() > 1000 && recorded.timing.len() > 100);
     assert_eq!(files.summary.telemetry_rows, memory.summary.telemetry_rows);
     let read = |name| std::fs::read_to_string(dir.join(name)).unwrap();
-    assert!(read("telemetry.csv") == recorded.telemetry_csv(), "telemetry differs");
+    assert!(
+        read("telemetry.csv") == recorded.telemetry_csv(),
+        "telemetry differs"
+    );
     assert!(read("events.csv") == recorded.events_csv(), "events differ");
     // timing.csv holds wall-clock stamps: the same frames, one line each.
     let timing = read("timing.csv");

@@ -283,10 +283,13 @@ struct CliObserver {
 impl RunObserver for CliObserver {
     fn progress(&self, p: &Progress) {
         if !self.quiet {
-            eprintln!(
-                "t = {:8.2} s  alt = {:9.1} m  vd = {:7.2} m/s  rotor = {:7.1} rpm",
+            // Called from the plant thread: one write(2) for the whole line
+            // (stderr is unbuffered; `eprintln!` of this line makes about 25).
+            let line = format!(
+                "t = {:8.2} s  alt = {:9.1} m  vd = {:7.2} m/s  rotor = {:7.1} rpm\n",
                 p.t_s, p.alt_m, p.vd_mps, p.rotor_rpm
             );
+            let _ = std::io::Write::write_all(&mut std::io::stderr().lock(), line.as_bytes());
         }
     }
 

@@ -487,7 +487,10 @@ mod tests {
         let recorded = &memory.recorded;
         assert_eq!(recorded.telemetry.len(), n);
         let read = |name| std::fs::read_to_string(dir.join(name)).unwrap();
-        assert!(read(TELEMETRY_FILE) == recorded.telemetry_csv(), "telemetry differs");
+        assert!(
+            read(TELEMETRY_FILE) == recorded.telemetry_csv(),
+            "telemetry differs"
+        );
         assert!(read(TIMING_FILE) == recorded.timing_csv(), "timing differs");
         assert!(read(EVENTS_FILE) == recorded.events_csv(), "events differ");
         assert_eq!(read(EVENTS_FILE).lines().count(), 1 + n / 1000);
