@@ -26,7 +26,18 @@ fn baseline_plant(inflow: &str) -> Plant {
         (Some(hub), Some(next)) if hub < next => format!("{}{}", &text[..hub], &text[next..]),
         _ => text,
     };
-    let scenario = parse_scenario(&text, &path).expect("baseline scenario");
+    commanded_plant(&text, &path)
+}
+
+/// The baseline scenario as shipped (articulated hub, uniform inflow).
+fn shipped_baseline_plant() -> Plant {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/baseline.toml");
+    let text = std::fs::read_to_string(&path).expect("baseline scenario");
+    commanded_plant(&text, &path)
+}
+
+fn commanded_plant(text: &str, path: &Path) -> Plant {
+    let scenario = parse_scenario(text, path).expect("baseline scenario");
     let plant = Plant::new(build_model(&scenario).expect("model")).expect("plant");
     let servo = CollectiveServo::new(
         ServoParams {
@@ -83,4 +94,26 @@ fn warm_started_uniform_inflow_averages_at_most_three_evaluations_per_call() {
     assert!(mean <= 3.0, "{mean} residual evaluations per call");
     // The rotor was governed (the collective moved), not parked at a stop.
     assert!(plant.collective_rad() > (-8f64).to_radians());
+}
+
+#[test]
+fn every_stage_of_the_shipped_baseline_averages_at_most_three_evaluations_per_solve() {
+    let mut plant = shipped_baseline_plant();
+    assert!(
+        plant
+            .model()
+            .rotor
+            .as_ref()
+            .is_some_and(|r| r.flap_hub().is_some())
+    );
+    governed_descent(&mut plant, 30.0);
+    let counts = plant.inflow_counts();
+    // Four RK4 stages per step from the release on.
+    assert!(counts.evaluations > 4 * 20_000, "{counts:?}");
+    let mean = counts.inflow_iterations as f64 / counts.evaluations as f64;
+    eprintln!(
+        "articulated baseline: {} solves, {mean:.3} residual evaluations per solve",
+        counts.evaluations
+    );
+    assert!(mean <= 3.0, "{mean} residual evaluations per solve");
 }

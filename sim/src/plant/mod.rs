@@ -17,4 +17,4 @@ pub mod touchdown;
 
 pub use build::build_model;
 pub use model::{PlantError, PlantModel};
-pub use stepper::{ActuatorStep, Plant, StepEvent};
+pub use stepper::{ActuatorStep, InflowCounts, Plant, StepEvent};

@@ -19,7 +19,7 @@ use super::touchdown::{Touchdown, find_ground_crossing};
 use crate::actuators::{CollectiveServo, DeployLatch};
 use crate::dynamics::rk4_vehicle_step;
 use crate::environment::Turbulence;
-use crate::rotor::InflowState;
+use crate::rotor::{InflowState, StageInflow};
 use crate::vehicle::{StateVector, VehicleState};
 
 /// What happened during one step.
@@ -31,6 +31,15 @@ pub struct StepEvent {
     pub touchdown: Option<Touchdown>,
 }
 
+/// Rotor load evaluations of a plant's steps and their inflow iterations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InflowCounts {
+    /// Rotor load evaluations (one per RK4 stage with the rotor deployed).
+    pub evaluations: u64,
+    /// Their inflow iterations summed ([`crate::rotor::RotorLoads::inflow_iterations`]).
+    pub inflow_iterations: u64,
+}
+
 /// The plant's evolving state.
 #[derive(Debug)]
 pub struct Plant {
@@ -40,7 +49,12 @@ pub struct Plant {
     release_s: Option<f64>,
     collective_rad: f64,
     commanded: Option<CommandedActuators>,
+    /// Warm start of the inflow solve outside the steps (loads for the sensors and rows).
     inflow: InflowState,
+    /// Warm starts of the inflow solve, one per RK4 stage.
+    stage_inflow: StageInflow<4>,
+    /// Rotor load evaluations of the steps so far and their inflow iterations.
+    inflow_counts: InflowCounts,
     turbulence: Option<Turbulence>,
     last_report: ForceReport,
     /// Largest fraction of the rotor loads the unfold reaches (1: full).
@@ -91,6 +105,8 @@ impl Plant {
             collective_rad,
             commanded: None,
             inflow: InflowState::default(),
+            stage_inflow: StageInflow::default(),
+            inflow_counts: InflowCounts::default(),
             turbulence,
             last_report: ForceReport::default(),
             unfold_limit: 1.0,
@@ -208,6 +224,12 @@ impl Plant {
         Ok(report)
     }
 
+    /// Rotor load evaluations of every RK4 stage of the steps so far and the inflow
+    /// iterations they took (residual evaluations of the uniform-inflow solve).
+    pub fn inflow_counts(&self) -> InflowCounts {
+        self.inflow_counts
+    }
+
     /// Rotor release time, s, once released.
     pub fn release_time_s(&self) -> Option<f64> {
         self.release_s
@@ -275,9 +297,13 @@ impl Plant {
         let turbulence_ned_mps = self.turbulence_ned_mps();
         let model = &self.model;
         let inflow = &mut self.inflow;
+        let stage_inflow = &mut self.stage_inflow;
+        let counts = &mut self.inflow_counts;
+        let mut stage_index = 0;
         let mut first_report = None;
         let s0 = self.state;
         let s1 = rk4_vehicle_step(t0, &s0, dt, |t_s, stage: &VehicleState| {
+            let mut warm = stage_inflow.warm_start(stage_index, inflow);
             let (dx, report) = derivative(
                 model,
                 StageInputs {
@@ -288,8 +314,15 @@ impl Plant {
                     turbulence_ned_mps,
                 },
                 stage,
-                inflow,
+                &mut warm,
             )?;
+            stage_inflow.record(stage_index, &warm);
+            *inflow = warm;
+            stage_index += 1;
+            if let Some(rotor) = &report.rotor {
+                counts.evaluations += 1;
+                counts.inflow_iterations += u64::from(rotor.inflow_iterations);
+            }
             first_report.get_or_insert(report);
             Ok::<_, PlantError>(dx)
         })?;

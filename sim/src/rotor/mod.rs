@@ -39,7 +39,7 @@ pub use error::RotorError;
 pub use flap::RotorDofs;
 pub use geometry::BladeGeometry;
 pub use hub::{FlapHub, FlapHubParams, HubType};
-pub use inflow::{Inflow, InflowState};
+pub use inflow::{Inflow, InflowState, StageInflow};
 pub use mass::{BladeMass, HubMass, RotorMassProperties, rotor_mass_properties};
 pub use model::{
     AirfoilSpan, DynamicLoads, ElementSample, MIN_DYNAMIC_AZIMUTHS, RotorLoads, RotorMesh,

@@ -36,3 +36,52 @@ pub struct InflowState {
     /// takes the fixed-point step).
     pub residual_slope: f64,
 }
+
+/// Warm starts of the uniform-inflow solve for the stages of a fixed-step integrator. Each
+/// stage starts from the solution of the stage before it (as a plain [`InflowState`] would),
+/// shifted by the change between those two stages in the previous step: the stages of a step
+/// sit at fixed offsets along the step, and over one step that pattern changes by a
+/// second-order amount, while a change of the inputs from one step to the next (a turbulence
+/// sample) is already in the previous stage's solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StageInflow<const STAGES: usize> {
+    /// Per stage: its induced velocity minus the previous stage's, the last time both solved,
+    /// m/s (NaN before that).
+    offset_mps: [f64; STAGES],
+    /// The induced velocity of the stage solved last, m/s (NaN before any).
+    last_mps: f64,
+}
+
+impl<const STAGES: usize> Default for StageInflow<STAGES> {
+    fn default() -> Self {
+        Self {
+            offset_mps: [f64::NAN; STAGES],
+            last_mps: f64::NAN,
+        }
+    }
+}
+
+impl<const STAGES: usize> StageInflow<STAGES> {
+    /// The warm start for stage `stage` (0-based) from `previous`, the state the stage before
+    /// it ended with: its induced velocity shifted by the stage's last offset (none for the
+    /// first stage, or before the stage has an offset).
+    pub fn warm_start(&self, stage: usize, previous: &InflowState) -> InflowState {
+        let offset = self.offset_mps[stage];
+        if stage == 0 || !offset.is_finite() {
+            return *previous;
+        }
+        InflowState {
+            induced_velocity_mps: previous.induced_velocity_mps + offset,
+            ..*previous
+        }
+    }
+
+    /// Records the state stage `stage` ended with.
+    pub fn record(&mut self, stage: usize, state: &InflowState) {
+        let vi = state.induced_velocity_mps;
+        if stage > 0 {
+            self.offset_mps[stage] = vi - self.last_mps;
+        }
+        self.last_mps = vi;
+    }
+}
