@@ -303,7 +303,7 @@ impl Plant {
         let mut first_report = None;
         let s0 = self.state;
         let s1 = rk4_vehicle_step(t0, &s0, dt, |t_s, stage: &VehicleState| {
-            let mut warm = stage_inflow.warm_start(stage_index, inflow);
+            stage_inflow.shift_for_stage(stage_index, inflow);
             let (dx, report) = derivative(
                 model,
                 StageInputs {
@@ -314,10 +314,9 @@ impl Plant {
                     turbulence_ned_mps,
                 },
                 stage,
-                &mut warm,
+                inflow,
             )?;
-            stage_inflow.record(stage_index, &warm);
-            *inflow = warm;
+            stage_inflow.record(stage_index, inflow);
             stage_index += 1;
             if let Some(rotor) = &report.rotor {
                 counts.evaluations += 1;

@@ -64,17 +64,13 @@ impl<const STAGES: usize> Default for StageInflow<STAGES> {
 }
 
 impl<const STAGES: usize> StageInflow<STAGES> {
-    /// The warm start for stage `stage` (0-based) from `previous`, the state the stage before
-    /// it ended with: its induced velocity shifted by the stage's last offset (none for the
-    /// first stage, or before the stage has an offset).
-    pub fn warm_start(&self, stage: usize, previous: &InflowState) -> InflowState {
+    /// Turns `state`, the state the stage before ended with, into the warm start of stage
+    /// `stage` (0-based): its induced velocity shifted by the stage's last offset (none for
+    /// the first stage, or before the stage has an offset).
+    pub fn shift_for_stage(&self, stage: usize, state: &mut InflowState) {
         let offset = self.offset_mps[stage];
-        if stage == 0 || !offset.is_finite() {
-            return *previous;
-        }
-        InflowState {
-            induced_velocity_mps: previous.induced_velocity_mps + offset,
-            ..*previous
+        if stage > 0 && offset.is_finite() {
+            state.induced_velocity_mps += offset;
         }
     }
 
