@@ -10,9 +10,11 @@
 //!   loop, to spin the rotor up for it ([`crate::flare`]); stopped for good
 //!   (governed again) when the roll-pitch rate exceeds
 //!   [`PREFLARE_MAX_BODY_RATE_RADPS`].
-//! - SAFE (rotor speed unknown): the governor's last feed-forward plus
-//!   integrator, the collective of steady autorotation for this vehicle.
-//! - FLARE: the deceleration profile of [`crate::flare`] through the thrust
+//! - SAFE (no tachometer): the governor's last feed-forward plus
+//!   integrator, the collective of steady autorotation for this vehicle; the
+//!   pre-flare spin-up as in AUTOROTATION; the flare then flies on the
+//!   rotor speed estimated from the map ([`crate::rotor_speed`]).
+//! - FLARE: the required deceleration of [`crate::flare`] through the thrust
 //!   model, capped by an underspeed guard when the rotor slows towards
 //!   `rotor_speed_min_radps`: at most `flare - k (w_g - w)` for
 //!   `w < w_g = w_min + 0.25 (w_set - w_min)`, with `k` such that the cap is
@@ -25,8 +27,8 @@
 use crate::baro::G0_MPS2;
 use crate::estimator::Estimate;
 use crate::flare::{
-    self, FLARE_DECELERATION_MPS2, FLARE_MAX_HEIGHT_M, FLARE_MIN_THRUST_FRACTION,
-    FLARE_SPEED_GAIN_PER_S, FlareProfile, PREFLARE_LEAD_S, PREFLARE_MAX_BODY_RATE_RADPS,
+    self, FLARE_DECELERATION_MPS2, FLARE_MAX_HEIGHT_M, FLARE_MIN_THRUST_FRACTION, FlareProfile,
+    PREFLARE_LEAD_S, PREFLARE_MAX_BODY_RATE_RADPS, PREFLARE_MAX_TILT_CHANGE_RAD,
     PREFLARE_SPEED_FACTOR,
 };
 use crate::params::{FswParameters, Tuning};
@@ -49,6 +51,12 @@ pub struct ControlOutput {
     pub rotor_speed_setpoint_radps: f64,
     /// Integral term of the rotor speed governor as collective pitch, rad.
     pub integrator_rad: f64,
+    /// The vertical acceleration (up) this command should give, m/s^2: 0 in
+    /// AUTOROTATION and SAFE (steady descent), the thrust model's at the
+    /// commanded collective in the flare, None where the FSW has no model
+    /// (free fall, spin-up, on the ground). The estimator's input when the
+    /// IMU is out.
+    pub expected_accel_up_mps2: Option<f64>,
 }
 
 /// Gains and limits of the [`RotorSpeedGovernor`].
@@ -177,10 +185,11 @@ pub struct Controller {
     /// rotor's fastest spin-up).
     preflare_rad: f64,
     governor_min_rad: f64,
-    profile: FlareProfile,
-    flare_deceleration_mps2: Option<f64>,
-    /// Roll-pitch rate magnitude of the last frame, rad/s (0 without an IMU).
-    body_rate_radps: f64,
+    /// Body rates (p, q, r) of the last frame, rad/s (zero without an IMU).
+    body_rates_radps: [f64; 3],
+    /// Roll and pitch change since the pre-flare spin-up began, from the
+    /// gyro (small-angle Euler rates), rad.
+    preflare_tilt_rad: [f64; 2],
     /// The pre-flare spin-up was stopped (the vehicle started to tilt): governed to the flare.
     preflare_aborted: bool,
     flare_rad: f64,
@@ -202,9 +211,8 @@ impl Controller {
             hold_rad: params.collective_hold_rad,
             preflare_rad: params.collective_hold_rad,
             governor_min_rad: tuning.governor_min_rad,
-            profile: flare_profile(params),
-            flare_deceleration_mps2: None,
-            body_rate_radps: 0.0,
+            body_rates_radps: [0.0; 3],
+            preflare_tilt_rad: [0.0; 2],
             preflare_aborted: false,
             flare_rad: params.flare_collective_rad,
             touchdown_rad: tuning.touchdown_collective_rad,
@@ -223,14 +231,19 @@ impl Controller {
         }
     }
 
-    /// Notes the frame's roll and pitch rates (body p, q), rad/s, when the IMU
-    /// is valid: the pre-flare spin-up stops for good above
-    /// [`PREFLARE_MAX_BODY_RATE_RADPS`].
-    pub fn note_body_rates(&mut self, pq_radps: Option<[f64; 2]>) {
-        self.body_rate_radps = pq_radps
-            .map(|[p, q]| p.hypot(q))
-            .filter(|r| r.is_finite())
-            .unwrap_or(0.0);
+    /// Notes the frame's body rates (p, q, r), rad/s, when the IMU is valid:
+    /// the pre-flare spin-up stops for good when the roll-pitch rate exceeds
+    /// [`PREFLARE_MAX_BODY_RATE_RADPS`] or the tilt it integrates to since
+    /// the spin-up began exceeds [`PREFLARE_MAX_TILT_CHANGE_RAD`].
+    pub fn note_body_rates(&mut self, rates_radps: Option<[f64; 3]>) {
+        self.body_rates_radps = rates_radps
+            .filter(|r| r.iter().all(|x| x.is_finite()))
+            .unwrap_or([0.0; 3]);
+    }
+
+    /// Roll and pitch change since the pre-flare spin-up began, rad.
+    pub fn preflare_tilt_rad(&self) -> [f64; 2] {
+        self.preflare_tilt_rad
     }
 
     /// True once the pre-flare spin-up was stopped by a tilting vehicle.
@@ -256,25 +269,48 @@ impl Controller {
                 FLARE_DECELERATION_MPS2,
             )
             .is_some_and(|t_s| t_s < PREFLARE_LEAD_S);
-        if preflare && self.body_rate_radps > PREFLARE_MAX_BODY_RATE_RADPS {
-            self.preflare_aborted = true;
-        }
-        let preflare = preflare && !self.preflare_aborted;
         let dt_s = self
             .last_time_ns
             .map_or(0.0, |t| sim_time_ns.saturating_sub(t) as f64 * 1e-9);
         self.last_time_ns = Some(sim_time_ns);
+        if preflare && matches!(mode, Mode::Autorotation | Mode::Safe) && !self.preflare_aborted {
+            let [p, q, r] = self.body_rates_radps;
+            let [roll, pitch] = self.preflare_tilt_rad;
+            // Small-angle Euler rates: the body's yaw turns a tilt between axes.
+            self.preflare_tilt_rad = [roll + (p + r * pitch) * dt_s, pitch + (q - r * roll) * dt_s];
+            let tilt_rad = self.preflare_tilt_rad[0].hypot(self.preflare_tilt_rad[1]);
+            if p.hypot(q) > PREFLARE_MAX_BODY_RATE_RADPS || tilt_rad > PREFLARE_MAX_TILT_CHANGE_RAD
+            {
+                self.preflare_aborted = true;
+            }
+        }
+        let preflare = preflare && !self.preflare_aborted;
         let collective_cmd_rad = match (mode, rotor_speed_radps) {
             (Mode::Armed | Mode::Deploy | Mode::SpinUp, _) => self.hold_rad,
+            (Mode::Safe, _) if preflare => self.preflare_rad,
             (Mode::Safe, _) => self.governor.hold_rad(),
             (Mode::Autorotation, _) if preflare => self.preflare_rad,
+            // A stopped spin-up holds the steady map's collective: governing
+            // the faster rotor back to its set point would brake the descent
+            // with the flare's energy.
+            (Mode::Autorotation, _) if self.preflare_aborted => self.governor.hold_rad(),
             (Mode::Autorotation, Some(w)) => self.governor.update(w, dt_s, density_kgpm3),
             (Mode::Autorotation, None) => self.governor.hold_rad(),
             (Mode::Flare, w) => self.flare_command_rad(w, estimate),
             (Mode::Touchdown, _) => self.touchdown_rad,
         };
+        let collective_cmd_rad = collective_cmd_rad.clamp(self.min_rad, self.max_rad);
+        let expected_accel_up_mps2 = match (mode, rotor_speed_radps) {
+            (Mode::Autorotation | Mode::Safe, _) => Some(0.0),
+            (Mode::Flare, Some(w)) if w > 0.0 => {
+                let rho = density_kgpm3.unwrap_or(rotor_map::SEA_LEVEL_DENSITY_KGPM3);
+                let thrust_n = rotor_map::flare_thrust_n(collective_cmd_rad, w, rho);
+                Some(thrust_n / rotor_map::NOMINAL_MASS_KG - G0_MPS2)
+            }
+            _ => None,
+        };
         ControlOutput {
-            collective_cmd_rad: collective_cmd_rad.clamp(self.min_rad, self.max_rad),
+            collective_cmd_rad,
             deploy_request: if mode.requests_deploy() {
                 DEPLOY_REQUEST_DEPLOY
             } else {
@@ -282,23 +318,19 @@ impl Controller {
             },
             rotor_speed_setpoint_radps: self.governor.setpoint_radps(),
             integrator_rad: self.governor.integrator_rad(),
+            expected_accel_up_mps2,
         }
     }
 
     /// The flare's collective: profile tracking ([`crate::flare`]) capped by
     /// the underspeed guard, rad.
     fn flare_command_rad(&mut self, rotor_speed_radps: Option<f64>, estimate: &Estimate) -> f64 {
-        let profile = self.profile;
-        let decel_mps2 = *self
-            .flare_deceleration_mps2
-            .get_or_insert_with(|| profile.deceleration_mps2(rotor_speed_radps));
         let descent_mps = -estimate.vertical_speed_up_mps;
-        let excess_mps =
-            descent_mps - flare::reference_descent_mps(estimate.height_above_ground_m, decel_mps2);
+        let required_mps2 =
+            flare::required_deceleration_mps2(estimate.height_above_ground_m, descent_mps);
         let tracking = match rotor_speed_radps.filter(|w| *w > 0.0) {
             Some(w) => {
-                let accel_mps2 = (decel_mps2 + FLARE_SPEED_GAIN_PER_S * excess_mps)
-                    .max(-FLARE_MIN_THRUST_FRACTION * G0_MPS2);
+                let accel_mps2 = required_mps2.max(-FLARE_MIN_THRUST_FRACTION * G0_MPS2);
                 let thrust_n = rotor_map::NOMINAL_MASS_KG * (G0_MPS2 + accel_mps2);
                 let rho = estimate
                     .density_kgpm3

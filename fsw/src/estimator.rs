@@ -12,10 +12,25 @@
 //!   between; the altimeter alone when the barometer is invalid; ignored while
 //!   the barometric height is above [`ALTIMETER_BARO_GATE_M`]; the GNSS height
 //!   only when neither is valid (5 Hz and late: a fallback, not a blend).
+//! - Altimeter acquisition: on the first altimeter reading used, the height
+//!   state moves to it and the barometric height is offset by its
+//!   disagreement with it from then on (velocity and bias untouched): a
+//!   barometer error (a bias, the weather) is a wrong reference, not a
+//!   motion, and the blend would otherwise read it as one (a 100 Pa bias,
+//!   8 m, took 3.7 m/s off the estimated descent in the flare).
+//! - Altimeter acquisition: on the first altimeter reading used, the height
+//!   state moves to it and the barometric height is offset by its
+//!   disagreement with it from then on (velocity and bias untouched): a
+//!   barometer error (a bias, the weather) is a wrong reference, not a
+//!   motion, and the blend would otherwise read it as one (a 100 Pa bias,
+//!   8 m, took 3.7 m/s off the estimated descent in the flare).
 //! - Filter, per frame of `dt` s, time constant `tau`: predict
 //!   `h += v dt + (a + b) dt^2 / 2`, `v += (a + b) dt`; then correct with
 //!   `r = z - h`: `b += r dt / tau^3`, `v += 3 r dt / tau^2`, `h += 3 r dt / tau`. Without a measurement the
-//!   filter coasts on the IMU; without the IMU on the bias state only.
+//!   filter coasts on the IMU; without the IMU it predicts with the
+//!   acceleration the controller expects from its command (0 in steady
+//!   autorotation, the thrust model's in the flare; none before deployment)
+//!   plus the bias state, with `tau` at most [`NO_IMU_TIME_CONSTANT_S`].
 //! - Start: the vertical speed is integrated from the first frame (released at
 //!   rest at t = 0: `v = 0`); the height starts at the first measurement.
 //! - Dynamic pressure `rho V^2 / 2` with `V^2 = v^2 + v_h^2` (`v_h`: last valid
@@ -32,6 +47,14 @@ pub const ALTIMETER_BLEND_FULL_M: f64 = 15.0;
 /// A valid barometric height above this makes an altimeter reading
 /// implausible (a false near-ground echo): the altimeter is then ignored, m.
 pub const ALTIMETER_BARO_GATE_M: f64 = 100.0;
+/// A barometer further than this from the altimeter at its acquisition is
+/// reported as a sensor fault (the offset is applied either way), m (the
+/// barometer's 50 ms lag is 0.6 m at 12 m/s).
+pub const BARO_OFFSET_REPORT_M: f64 = 3.0;
+/// The filter's time constant while the IMU is out, s (at most; the
+/// measurement then carries the vertical speed: the altimeter's 2.5 cm of
+/// noise near the ground gives about 0.1 m/s of speed noise).
+pub const NO_IMU_TIME_CONSTANT_S: f64 = 0.5;
 /// Largest plausible frame-to-frame step of the sim time, s: a longer gap (or
 /// a backwards step) restarts the filter.
 pub const MAX_FRAME_GAP_S: f64 = 1.0;
@@ -52,6 +75,9 @@ pub struct EstimatorInput {
     /// GNSS height above the landing site (`-position down`), m: the height
     /// measurement of last resort, used only without baro and altimeter.
     pub gnss_height_m: Option<f64>,
+    /// The vertical acceleration (up) the controller expects from its last
+    /// command, m/s^2: the prediction's input when the IMU is out.
+    pub model_accel_up_mps2: Option<f64>,
 }
 
 /// The estimate after one frame.
@@ -126,6 +152,10 @@ pub struct Estimator {
     baro_density_kgpm3: Option<f64>,
     /// Last valid GNSS horizontal speed, m/s.
     horizontal_speed_mps: f64,
+    /// Added to the barometric height from the altimeter's acquisition on, m.
+    baro_offset_m: f64,
+    /// The altimeter has been acquired (its first reading used).
+    altimeter_acquired: bool,
 }
 
 impl Estimator {
@@ -149,6 +179,8 @@ impl Estimator {
             last_baro_error: None,
             baro_density_kgpm3: None,
             horizontal_speed_mps: 0.0,
+            baro_offset_m: 0.0,
+            altimeter_acquired: false,
         })
     }
 
@@ -159,13 +191,19 @@ impl Estimator {
 
     /// Updates with one frame.
     pub fn update(&mut self, input: &EstimatorInput) -> Estimate {
-        let baro_height_m = input
+        let raw_baro_height_m = input
             .baro_pressure_pa
             .and_then(|p_pa| self.measure_baro_height_m(p_pa));
-        let baro_high = baro_height_m.is_some_and(|h| h > ALTIMETER_BARO_GATE_M);
+        let baro_high = raw_baro_height_m.is_some_and(|h| h > ALTIMETER_BARO_GATE_M);
         let altimeter_m = input
             .altimeter_range_m
             .filter(|r| r.is_finite() && *r >= 0.0 && !baro_high);
+        if let Some(a_m) = altimeter_m
+            && !self.altimeter_acquired
+        {
+            self.acquire_altimeter(input.sim_time_ns, a_m, raw_baro_height_m);
+        }
+        let baro_height_m = raw_baro_height_m.map(|h| h + self.baro_offset_m);
         let (mut measured_height_m, altimeter_weight) = blend_height_m(baro_height_m, altimeter_m);
         if measured_height_m.is_none() {
             measured_height_m = input.gnss_height_m.filter(|h| h.is_finite());
@@ -176,11 +214,20 @@ impl Estimator {
         {
             self.horizontal_speed_mps = n.hypot(e);
         }
-        let accel_up_mps2 = input
+        let imu_accel_up_mps2 = input
             .imu_specific_force_z_mps2
             .filter(|f| f.is_finite())
             .map(|f_z| -(f_z + G0_MPS2));
-        let state = self.advance(input.sim_time_ns, measured_height_m, accel_up_mps2);
+        // Without the IMU: the controller's expected acceleration, and a
+        // shorter time constant so the measurement carries the speed.
+        let tau_s = if imu_accel_up_mps2.is_some() {
+            self.tau_s
+        } else {
+            self.tau_s.min(NO_IMU_TIME_CONSTANT_S)
+        };
+        let accel_up_mps2 =
+            imu_accel_up_mps2.or(input.model_accel_up_mps2.filter(|a| a.is_finite()));
+        let state = self.advance(input.sim_time_ns, measured_height_m, accel_up_mps2, tau_s);
         self.state = Some(state);
         Estimate {
             sim_time_ns: input.sim_time_ns,
@@ -194,6 +241,33 @@ impl Estimator {
             accel_bias_mps2: state.bias_mps2,
             initialized: state.height_m.is_some(),
         }
+    }
+
+    /// The altimeter's first use: the height state (predicted to
+    /// `sim_time_ns`) moves to `altimeter_m` and the barometric height gets
+    /// the offset that makes it agree.
+    fn acquire_altimeter(&mut self, sim_time_ns: u64, altimeter_m: f64, baro_m: Option<f64>) {
+        self.altimeter_acquired = true;
+        if let Some(b_m) = baro_m {
+            self.baro_offset_m = altimeter_m - b_m;
+        }
+        if let Some(state) = self.state.as_mut()
+            && let Some(h_m) = state.height_m
+        {
+            let dt_s = sim_time_ns.saturating_sub(state.sim_time_ns) as f64 * 1e-9;
+            let predicted_m = h_m + state.speed_up_mps * dt_s;
+            state.height_m = Some(h_m + altimeter_m - predicted_m);
+        }
+    }
+
+    /// True once the altimeter has been acquired.
+    pub fn altimeter_acquired(&self) -> bool {
+        self.altimeter_acquired
+    }
+
+    /// The offset added to the barometric height since the altimeter's acquisition, m.
+    pub fn baro_offset_m(&self) -> f64 {
+        self.baro_offset_m
     }
 
     /// Barometric height above ground, m; `None` (and the error kept) when the
@@ -222,6 +296,7 @@ impl Estimator {
         sim_time_ns: u64,
         measured_m: Option<f64>,
         accel_up_mps2: Option<f64>,
+        tau_s: f64,
     ) -> FilterState {
         let fresh = FilterState {
             sim_time_ns,
@@ -249,7 +324,7 @@ impl Estimator {
         match (next.height_m, measured_m) {
             (Some(h_m), Some(z_m)) => {
                 let r_m = z_m - h_m;
-                let tau = self.tau_s;
+                let tau = tau_s;
                 next.bias_mps2 += r_m * dt_s / (tau * tau * tau);
                 next.speed_up_mps += 3.0 * r_m * dt_s / (tau * tau);
                 next.height_m = Some(h_m + 3.0 * r_m * dt_s / tau);
@@ -361,10 +436,16 @@ mod tests {
         let e = est.update(&input);
         assert_eq!(e.altimeter_weight, 1.0);
         assert!((e.measured_height_m.unwrap() - 10.0).abs() < 1e-9);
+        // Its acquisition re-referenced the barometer: 12 m read as 10 m.
+        assert!(
+            (est.baro_offset_m() + 2.0).abs() < 0.01,
+            "{}",
+            est.baro_offset_m()
+        );
         input.altimeter_range_m = Some(25.0);
         let e = est.update(&input);
         assert!((e.altimeter_weight - 0.5).abs() < 1e-12);
-        assert!((e.measured_height_m.unwrap() - 18.5).abs() < 0.01, "{e:?}");
+        assert!((e.measured_height_m.unwrap() - 17.5).abs() < 0.01, "{e:?}");
         input.baro_pressure_pa = None;
         input.gnss_height_m = Some(30.0);
         assert_eq!(est.update(&input).measured_height_m, Some(25.0));
@@ -377,7 +458,41 @@ mod tests {
         input.altimeter_range_m = Some(0.0);
         let e = est.update(&input);
         assert_eq!(e.altimeter_weight, 0.0);
-        assert!((e.measured_height_m.unwrap() - 2_000.0).abs() < 0.01);
+        assert!((e.measured_height_m.unwrap() - 1_998.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_barometer_bias_found_by_the_altimeter_moves_the_height_not_the_speed() {
+        // A steady 12 m/s descent; the barometer reads 8 m low (a 100 Pa bias).
+        let (mut est, atmosphere) = estimator();
+        let mut last = None;
+        for k in 0..1_000u64 {
+            let h_m = 60.0 - 12.0 * (k as f64 * 0.01);
+            let mut input = frame(
+                k,
+                Some(atmosphere.pressure_pa(h_m - 8.0).unwrap()),
+                Some(-G0_MPS2),
+            );
+            input.altimeter_range_m = (h_m < 40.0).then_some(h_m);
+            let e = est.update(&input);
+            if k == 0 {
+                // Start on the descent's speed.
+                est.state.as_mut().unwrap().speed_up_mps = -12.0;
+            }
+            if h_m < 40.0 {
+                // From the acquisition on: the height is the altimeter's and
+                // the speed untouched by the 8 m step.
+                assert!((e.height_above_ground_m - h_m).abs() < 0.2, "{h_m} {e:?}");
+                assert!((e.vertical_speed_up_mps + 12.0).abs() < 0.2, "{h_m} {e:?}");
+            }
+            last = Some(e);
+        }
+        assert!(last.is_some());
+        assert!(
+            (est.baro_offset_m() - 8.0).abs() < 0.2,
+            "{}",
+            est.baro_offset_m()
+        );
     }
 
     #[test]

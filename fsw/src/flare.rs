@@ -17,12 +17,17 @@
 //! `flare_time_to_impact_s` (the time from the decision to the thrust rise:
 //! one frame, the servo and the rotor's thrust response).
 //!
-//! In the flare the commanded deceleration is `a_c = a + k_a (v - v_ref(h))`
-//! (harder when faster than the profile), the thrust `T = m (g + a_c)` with the
-//! nominal mass, and the collective the one that gives `T` at the measured
-//! rotor speed (`T ~ k w^2 theta`, [`crate::rotor_map`]); inside
-//! `[governor_min, actuator max]`, then capped by the underspeed guard of
-//! [`crate::control`]. Without a rotor speed: the flare collective.
+//! In the flare the commanded deceleration is the one that brings the
+//! present descent rate `v` down to the touchdown target at the aim height
+//! from the present height `h`: `a_c = (v^2 - v_td^2) / (2 (h - h_aim))`
+//! ([`required_deceleration_mps2`], guidance to go: a flare that falls behind
+//! asks for more, one ahead for less, and the trigger's lead time is spent
+//! braking gently instead of waiting for a fixed profile), the thrust
+//! `T = m (g + a_c)` with the nominal mass, and the collective the one that
+//! gives `T` at the measured rotor speed (`T ~ k w^2 theta`,
+//! [`crate::rotor_map`]); inside `[governor_min, actuator max]`, then capped
+//! by the underspeed guard of [`crate::control`]. Without a rotor speed: the
+//! flare collective.
 //!
 //! Before the flare the rotor is spun up: [`PREFLARE_LEAD_S`] before the
 //! braking height of the design deceleration (flare-aware time to impact,
@@ -47,14 +52,17 @@ pub const FLARE_MAX_COLLECTIVE_DEG: f64 = 12.0;
 pub const FLARE_CAPACITY_FRACTION: f64 = 0.5;
 /// Descent rate the flare profile reaches at the ground, m/s.
 pub const FLARE_TOUCHDOWN_SPEED_MPS: f64 = 1.0;
-/// Extra deceleration per m/s of descent above the flare profile, 1/s
-/// (closes the profile error in 0.05 s: with the servo lag and the rotor's
-/// thrust response the loop stays well damped, and the profile is held
-/// while the rotor slows).
-pub const FLARE_SPEED_GAIN_PER_S: f64 = 20.0;
-/// When the vehicle is slower than the profile the commanded thrust may fall
-/// to this fraction below the weight (`a_c >= -0.5 g`): a rotor whose thrust
-/// the model underestimates then still eases off and keeps its energy.
+/// The flare aims to reach its touchdown speed this high above the estimated
+/// ground, m: margin for the altimeter's slant range (a 15 deg tilt reads
+/// 3.5 % long) and the estimate's lag.
+pub const FLARE_AIM_HEIGHT_M: f64 = 0.3;
+/// The height to go in the required deceleration is at least this, m (the
+/// demand stays finite at the aim height; the collective saturates there).
+pub const FLARE_MIN_GO_HEIGHT_M: f64 = 0.1;
+/// The commanded thrust may fall to this fraction below the weight
+/// (`a_c >= -0.5 g`) when the vehicle is already slower than its target: a
+/// rotor whose thrust the model underestimates then eases off and keeps its
+/// energy.
 pub const FLARE_MIN_THRUST_FRACTION: f64 = 0.5;
 /// The flare never starts above this estimated height, m.
 pub const FLARE_MAX_HEIGHT_M: f64 = 80.0;
@@ -65,6 +73,10 @@ pub const PREFLARE_LEAD_S: f64 = 4.0;
 /// exceeds this, rad/s (12 deg/s: a tilt diverging; the governed
 /// rotor flaps back and damps it).
 pub const PREFLARE_MAX_BODY_RATE_RADPS: f64 = 12.0 * std::f64::consts::PI / 180.0;
+/// The pre-flare spin-up stops for good when the roll-pitch tilt the gyro
+/// integrates since it began exceeds this, rad (5 deg: the slow divergence
+/// that stays under the rate limit; the governed rotor flaps back).
+pub const PREFLARE_MAX_TILT_CHANGE_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
 /// Rotor speed the pre-flare spin-up aims at, as a factor on the set point:
 /// the reference speed `w_ref` of the flare's design deceleration.
 pub const PREFLARE_SPEED_FACTOR: f64 = 1.5;
@@ -115,6 +127,15 @@ pub fn reference_descent_mps(height_m: f64, decel_mps2: f64) -> f64 {
     (v_td * v_td + 2.0 * decel_mps2 * height_m.max(0.0)).sqrt()
 }
 
+/// The deceleration that brings `descent_mps` down to the touchdown target
+/// at [`FLARE_AIM_HEIGHT_M`] from `height_m`, m/s^2 (negative when the
+/// vehicle already descends slower than the target).
+pub fn required_deceleration_mps2(height_m: f64, descent_mps: f64) -> f64 {
+    let v_td = FLARE_TOUCHDOWN_SPEED_MPS;
+    let to_go_m = (height_m - FLARE_AIM_HEIGHT_M).max(FLARE_MIN_GO_HEIGHT_M);
+    (descent_mps * descent_mps.abs() - v_td * v_td) / (2.0 * to_go_m)
+}
+
 /// Flare-aware time to impact: the time before the vehicle at `height_m`
 /// descending at `descent_mps` reaches its braking height, s; `None` when it
 /// does not descend faster than the touchdown target.
@@ -145,6 +166,18 @@ mod tests {
         let t = time_to_flare_s(h_b + 11.0, 11.0, a).unwrap();
         assert!((t - 1.0).abs() < 1e-12);
         assert_eq!(time_to_flare_s(5.0, 0.5, a), None);
+        // On the profile (shifted up by the aim height) the required
+        // deceleration is the profile's.
+        let h = 4.0;
+        let v = reference_descent_mps(h, a);
+        let need = required_deceleration_mps2(h + FLARE_AIM_HEIGHT_M, v);
+        assert!((need - a).abs() < 1e-9, "{need}");
+        // Faster asks for more, slower for less, climbing for a negative one.
+        assert!(required_deceleration_mps2(h, v + 1.0) > need);
+        assert!(required_deceleration_mps2(h, v - 1.0) < need);
+        assert!(required_deceleration_mps2(h, -1.0) < 0.0);
+        // Finite at and below the aim height.
+        assert!(required_deceleration_mps2(0.0, 5.0).is_finite());
     }
 
     #[test]

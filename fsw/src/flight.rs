@@ -11,14 +11,16 @@
 
 use crate::baro::{BaroAltimeter, BaroError};
 use crate::control::Controller;
-use crate::estimator::{Estimator, EstimatorInput, TimeConstantError};
+use crate::estimator::{BARO_OFFSET_REPORT_M, Estimator, EstimatorInput, TimeConstantError};
 use crate::monitor::{MonitorConfig, SensorMonitor};
 use crate::params::{FswParameters, ParameterError};
+use crate::rotor_speed::{RotorSpeedEstimator, RotorSpeedInput};
 use crate::sequencer::{Mode, Sequencer, SequencerConfig, SequencerInput, Transition};
 use fsw_interface::messages::{
     DEPLOY_SWITCH_DEPLOYED, VALID_ALTIMETER, VALID_BARO, VALID_DEPLOY_SWITCH, VALID_GNSS,
-    VALID_IMU, VALID_ROTOR_SPEED,
+    VALID_IMU, VALID_PITCH_FEEDBACK, VALID_ROTOR_SPEED,
 };
+use fsw_interface::modes::REASON_SENSOR_BARO_OFFSET;
 use fsw_interface::{ActuatorCommand, FswTelemetry, SensorFrame};
 
 /// Index in [`FswTelemetry::spare`] of the frame's blended height measurement, m.
@@ -64,6 +66,13 @@ pub struct FlightComputer {
     estimator: Estimator,
     sequencer: Sequencer,
     controller: Controller,
+    rotor_speed: RotorSpeedEstimator,
+    /// The last collective command, rad.
+    last_collective_cmd_rad: f64,
+    /// The barometer's offset at the altimeter's acquisition was checked.
+    baro_offset_checked: bool,
+    /// The acceleration the last command should give (the estimator's input without IMU), m/s^2.
+    expected_accel_up_mps2: Option<f64>,
     /// (height m, descent rate m/s) of the last initialized estimate (for the monitor).
     last_estimate: Option<(f64, f64)>,
     /// The last sensor fault detected and the mode it was detected in.
@@ -85,6 +94,10 @@ impl FlightComputer {
             estimator: Estimator::new(altimeter, tuning.estimator_tau_s, period_s)?,
             sequencer: Sequencer::new(SequencerConfig::new(params, &tuning)),
             controller: Controller::new(params, &tuning),
+            rotor_speed: RotorSpeedEstimator::new(),
+            last_collective_cmd_rad: params.collective_hold_rad,
+            expected_accel_up_mps2: None,
+            baro_offset_checked: false,
             last_estimate: None,
             sensor_fault: None,
             sensor_faults: Vec::new(),
@@ -125,10 +138,40 @@ impl FlightComputer {
             altimeter_range_m: valid(VALID_ALTIMETER).then_some(frame.altimeter_range_m),
             gnss_velocity_ne_mps: valid(VALID_GNSS).then_some([vn, ve]),
             gnss_height_m: valid(VALID_GNSS).then_some(-gnss_down_m),
+            model_accel_up_mps2: self.expected_accel_up_mps2,
         });
+        if self.estimator.altimeter_acquired() && !self.baro_offset_checked {
+            self.baro_offset_checked = true;
+            let offset_m = self.estimator.baro_offset_m();
+            if offset_m.abs() > BARO_OFFSET_REPORT_M {
+                let (size_m, side) = (offset_m.abs(), if offset_m > 0.0 { "low" } else { "high" });
+                let text = format!(
+                    "barometric height {size_m:.1} m {side} against the altimeter at its acquisition ({:.1} m): barometer re-referenced to it",
+                    estimate.height_above_ground_m
+                );
+                self.sensor_fault = Some((mode_before, REASON_SENSOR_BARO_OFFSET));
+                self.sensor_faults
+                    .push((frame.sim_time_ns, REASON_SENSOR_BARO_OFFSET, text));
+            }
+        }
         let rotor_speed_radps = valid(VALID_ROTOR_SPEED)
             .then_some(frame.rotor_speed_radps)
             .filter(|w| w.is_finite());
+        let deployed = !matches!(mode_before, Mode::Armed | Mode::Deploy);
+        let rotor_speed_estimate_radps = deployed.then(|| {
+            let collective_rad = valid(VALID_PITCH_FEEDBACK)
+                .then_some(frame.collective_pitch_feedback_rad)
+                .filter(|c| c.is_finite())
+                .unwrap_or(self.last_collective_cmd_rad);
+            self.rotor_speed.update(&RotorSpeedInput {
+                sim_time_ns: frame.sim_time_ns,
+                measured_radps: rotor_speed_radps,
+                collective_rad,
+                density_kgpm3: estimate.density_kgpm3,
+                specific_force_z_mps2: imu.map(|f| f[2]),
+                in_flare: mode_before == Mode::Flare,
+            })
+        });
         let input = SequencerInput {
             estimate,
             deploy_switch_deployed: valid(VALID_DEPLOY_SWITCH)
@@ -137,6 +180,7 @@ impl FlightComputer {
             specific_force_mps2: imu
                 .map(|[x, y, z]| (x * x + y * y + z * z).sqrt())
                 .filter(|f| f.is_finite()),
+            rotor_speed_estimate_radps,
         };
         self.last_estimate = estimate.initialized.then_some((
             estimate.height_above_ground_m,
@@ -151,10 +195,20 @@ impl FlightComputer {
         };
         let rates = frame.imu_rate_body_radps;
         self.controller
-            .note_body_rates(valid(VALID_IMU).then_some([rates[0], rates[1]]));
+            .note_body_rates(valid(VALID_IMU).then_some(rates));
+        // SAFE and FLARE fly on the estimated rotor speed when the tachometer
+        // is out; the governor only on a reading.
+        let control_speed_radps = match mode {
+            Mode::Safe | Mode::Flare => rotor_speed_radps.or(rotor_speed_estimate_radps),
+            _ => rotor_speed_radps,
+        };
         let control =
             self.controller
-                .command(frame.sim_time_ns, mode, rotor_speed_radps, &estimate);
+                .command(frame.sim_time_ns, mode, control_speed_radps, &estimate);
+        self.last_collective_cmd_rad = control.collective_cmd_rad;
+        self.monitor
+            .note_collective_command(control.collective_cmd_rad);
+        self.expected_accel_up_mps2 = control.expected_accel_up_mps2;
         let mut spare = [0.0; 4];
         spare[SPARE_MEASURED_HEIGHT_M] = estimate.measured_height_m.unwrap_or(0.0);
         spare[SPARE_TIME_TO_IMPACT_S] = estimate.time_to_impact_s().unwrap_or(0.0);

@@ -6,7 +6,8 @@
 //!
 //! Modules: [`baro`] (US76 pressure altitude), [`estimator`] (height and
 //! vertical speed), [`sequencer`] (the [`Mode`] state machine), [`control`]
-//! (actuator demands), [`flight`] (one cycle: frame in, telemetry and command
+//! (actuator demands), [`rotor_speed`] (the rotor speed without a
+//! tachometer), [`flight`] (one cycle: frame in, telemetry and command
 //! out), [`params`] (the handshake's FSW parameters), [`app`] (the loop over a
 //! link: handshake, frames, end of run, plant loss, stop).
 //!
@@ -22,6 +23,7 @@ pub mod flight;
 pub mod monitor;
 pub mod params;
 pub mod rotor_map;
+pub mod rotor_speed;
 pub mod sequencer;
 
 pub use app::{

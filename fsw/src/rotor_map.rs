@@ -45,6 +45,14 @@ pub fn flare_collective_for_thrust_rad(
     (thrust_n / (k * rotor_speed_radps * rotor_speed_radps)).to_radians()
 }
 
+/// The flare thrust model's thrust at `collective_rad` and `rotor_speed_radps`
+/// at density `density_kgpm3` (the inverse of
+/// [`flare_collective_for_thrust_rad`]), N.
+pub fn flare_thrust_n(collective_rad: f64, rotor_speed_radps: f64, density_kgpm3: f64) -> f64 {
+    let k = FLARE_THRUST_N_PER_DEG_RADPS2 * density_kgpm3 / SEA_LEVEL_DENSITY_KGPM3;
+    k * rotor_speed_radps * rotor_speed_radps * collective_rad.to_degrees()
+}
+
 /// Sea-level standard density of the table, kg/m^3 (US76).
 pub const SEA_LEVEL_DENSITY_KGPM3: f64 = 1.225;
 

@@ -4,12 +4,12 @@
 //!
 //! | from | to | guard (reason) |
 //! |---|---|---|
-//! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa`, or q still above it [`DEPLOY_Q_WAIT_S`] after the height was passed (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
+//! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa`, or q still above it [`DEPLOY_Q_WAIT_S`] after the height was passed, or, above that height, q at [`DEPLOY_Q_MARGIN`] of its limit while the fall accelerates (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
 //! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); [`DEPLOY_TIMEOUT_S`] in DEPLOY (TIMEOUT) |
 //! | SPIN_UP | AUTOROTATION | rotor speed >= `spin_up_fraction` x set point (ROTOR_SPUN_UP); `spin_up_timeout_s` in SPIN_UP (TIMEOUT) |
 //! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, below [`crate::flare::FLARE_MAX_HEIGHT_M`], flare-aware time to impact ([`crate::flare`]) < `flare_time_to_impact_s` (TIME_TO_IMPACT) |
 //! | SPIN_UP, AUTOROTATION | SAFE | rotor speed invalid for [`TACH_LOSS_TIMEOUT_S`] (SENSOR_INVALID) |
-//! | SAFE | FLARE | as from AUTOROTATION, without a rotor speed (a blind flare) |
+//! | SAFE | FLARE | as from AUTOROTATION, on the rotor speed estimated from the map ([`crate::rotor_speed`]) |
 //! | SPIN_UP .. FLARE, SAFE | TOUCHDOWN | touchdown detected (TOUCHDOWN_DETECTED) |
 //!
 //! Touchdown: estimated height below [`TOUCHDOWN_HEIGHT_M`] and |vertical speed|
@@ -119,6 +119,9 @@ pub struct SequencerInput {
     pub rotor_speed_radps: Option<f64>,
     /// Magnitude of the IMU specific force, m/s^2, when the IMU is valid.
     pub specific_force_mps2: Option<f64>,
+    /// The rotor speed estimate without a tachometer ([`crate::rotor_speed`]),
+    /// rad/s: SAFE plans its flare on it.
+    pub rotor_speed_estimate_radps: Option<f64>,
 }
 
 /// One mode change.
@@ -199,6 +202,17 @@ pub struct Sequencer {
 /// under its limit, s: in a fall q only grows, so waiting longer loses height
 /// and never brings it down; after this the rotor is deployed anyway.
 pub const DEPLOY_Q_WAIT_S: f64 = 1.0;
+
+/// Above the deploy altitude the rotor is deployed early once the estimated
+/// dynamic pressure reaches this fraction of its limit while the fall still
+/// accelerates: the margin covers the estimate's error (the wind and the
+/// turbulence the FSW cannot see, about 10 % of q at 8 m/s of wind and
+/// moderate turbulence) and the growth of q over the deploy latency.
+pub const DEPLOY_Q_MARGIN: f64 = 0.8;
+
+/// A fall accelerates (q still grows) while the IMU's specific force, the
+/// drag per unit mass, stays below this, m/s^2 (0.9 g).
+pub const DEPLOY_ACCELERATING_SPECIFIC_FORCE_MPS2: f64 = 0.9 * 9.806_65;
 
 /// A wanted change: target, reason code, reason text.
 type Exit = (Mode, u32, String);
@@ -306,7 +320,20 @@ impl Sequencer {
             let limit_m = self.config.deploy_altitude_m;
             let q_limit_pa = self.config.deploy_max_dynamic_pressure_pa;
             if height_m >= limit_m {
-                return None;
+                // Still above the deploy altitude: deploy early when q, still
+                // growing in the fall (specific force below the weight's),
+                // reaches DEPLOY_Q_MARGIN of its limit, since it would pass the
+                // limit before the deploy altitude.
+                let accelerating = input
+                    .specific_force_mps2
+                    .is_none_or(|f| f < DEPLOY_ACCELERATING_SPECIFIC_FORCE_MPS2);
+                let early_pa = DEPLOY_Q_MARGIN * q_limit_pa;
+                return (accelerating && q_pa >= early_pa).then(|| {
+                    let text = format!(
+                        "height {height_m:.1} m above deploy altitude {limit_m:.1} m, but q {q_pa:.0} Pa reached {early_pa:.0} Pa ({DEPLOY_Q_MARGIN} of the {q_limit_pa:.0} Pa limit) and still growing: deployed early"
+                    );
+                    (Mode::Deploy, REASON_DEPLOY_ALTITUDE, text)
+                });
             }
             if q_pa < q_limit_pa {
                 let text = format!(
@@ -371,19 +398,21 @@ impl Sequencer {
         })
     }
 
-    /// Out of SAFE: touchdown, or a blind flare (no rotor speed: the design
-    /// deceleration without one and the flare collective).
+    /// Out of SAFE: touchdown, or the flare planned on the estimated rotor
+    /// speed (the design deceleration without one).
     fn safe_exit(&self, input: &SequencerInput) -> Option<Exit> {
-        touchdown_exit(&self.config, input).or_else(|| self.flare_exit(input))
+        touchdown_exit(&self.config, input)
+            .or_else(|| self.flare_exit(input, input.rotor_speed_estimate_radps))
     }
 
-    /// The flare, when its flare-aware time to impact has come.
-    fn flare_exit(&self, input: &SequencerInput) -> Option<Exit> {
+    /// The flare, when its flare-aware time to impact at the rotor speed
+    /// `rotor_speed_radps` has come.
+    fn flare_exit(&self, input: &SequencerInput, rotor_speed_radps: Option<f64>) -> Option<Exit> {
         let estimate = &input.estimate;
         let decel_mps2 = self
             .config
             .flare_profile
-            .deceleration_mps2(input.rotor_speed_radps);
+            .deceleration_mps2(rotor_speed_radps);
         if self.config.flare_enabled
             && estimate.initialized
             && estimate.height_above_ground_m < flare::FLARE_MAX_HEIGHT_M
@@ -410,7 +439,7 @@ impl Sequencer {
         if let Some(exit) = touchdown_exit(&self.config, input) {
             return Some(exit);
         }
-        if let Some(exit) = self.flare_exit(input) {
+        if let Some(exit) = self.flare_exit(input, input.rotor_speed_radps) {
             return Some(exit);
         }
         let lost_s = self.tach_lost_s(input.estimate.sim_time_ns);

@@ -219,37 +219,37 @@ fn estimate_at(height_m: f64, descent_mps: f64) -> Estimate {
 }
 
 #[test]
-fn flare_tracks_its_deceleration_profile_through_the_thrust_model() {
+fn flare_asks_for_the_deceleration_that_reaches_the_touchdown_speed_at_the_aim_height() {
     let p = params(true);
     let w = 1.5 * p.rotor_speed_setpoint_radps;
-    let a = fsw::flare::FlareProfile {
-        reference_speed_radps: w,
-        min_speed_radps: p.rotor_speed_min_radps,
-    }
-    .deceleration_mps2(Some(w));
-    let h = 4.0;
-    let on_profile = flare::reference_descent_mps(h, a);
+    let (h, v) = (4.0, 10.0);
     let mut c = Controller::new(&p, &p.tuning());
-    let u = c.command(0, Mode::Flare, Some(w), &estimate_at(h, on_profile));
+    let u = c.command(0, Mode::Flare, Some(w), &estimate_at(h, v));
+    // (v^2 - v_td^2) / (2 (h - h_aim)) through T = m_0 (g + a) and T = k w^2 theta.
+    let a = (v * v - flare::FLARE_TOUCHDOWN_SPEED_MPS.powi(2))
+        / (2.0 * (h - flare::FLARE_AIM_HEIGHT_M));
     let thrust_n = rotor_map::NOMINAL_MASS_KG * (G0_MPS2 + a);
     let expect = rotor_map::flare_collective_for_thrust_rad(thrust_n, w, 1.225);
     assert!(
         (u.collective_cmd_rad - expect).abs() < 1e-12,
         "{u:?} {expect}"
     );
-    // 0.2 m/s faster than the profile: 20 * 0.2 = 4 m/s^2 more deceleration.
-    let fast = c.command(
-        PERIOD_NS,
-        Mode::Flare,
-        Some(w),
-        &estimate_at(h, on_profile + 0.2),
+    // The command's expected acceleration is the thrust model's at it.
+    assert!(
+        (u.expected_accel_up_mps2.unwrap() - a).abs() < 1e-9,
+        "{u:?}"
     );
-    let expect_fast = rotor_map::flare_collective_for_thrust_rad(
-        rotor_map::NOMINAL_MASS_KG * (G0_MPS2 + a + 4.0),
+    // Faster at the same height asks for more collective.
+    let fast = c.command(PERIOD_NS, Mode::Flare, Some(w), &estimate_at(h, v + 1.0));
+    assert!(fast.collective_cmd_rad > u.collective_cmd_rad);
+    // Climbing near the aim height: half the weight, no less.
+    let slow = c.command(2 * PERIOD_NS, Mode::Flare, Some(w), &estimate_at(0.5, -3.0));
+    let half_weight = rotor_map::flare_collective_for_thrust_rad(
+        0.5 * rotor_map::NOMINAL_MASS_KG * G0_MPS2,
         w,
         1.225,
     );
-    assert!((fast.collective_cmd_rad - expect_fast).abs() < 1e-12);
+    assert!((slow.collective_cmd_rad - half_weight).abs() < 1e-12);
 }
 
 #[test]
@@ -315,6 +315,7 @@ fn noisy_descent_errors(seed: u64) -> (f64, f64, f64, f64) {
             altimeter_range_m: range,
             gnss_velocity_ne_mps: None,
             gnss_height_m: None,
+            model_accel_up_mps2: None,
         });
         // Start at rest (v = 0) with truth at 12.5 m/s: judge after the
         // start transient (20 s, ~13 time constants).

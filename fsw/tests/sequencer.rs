@@ -3,8 +3,8 @@
 use fsw::estimator::Estimate;
 use fsw::flare::{FLARE_DECELERATION_MPS2, FLARE_TOUCHDOWN_SPEED_MPS, FlareProfile};
 use fsw::sequencer::{
-    DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer, SequencerConfig, SequencerInput,
-    TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2, Transition,
+    DEPLOY_Q_MARGIN, DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer, SequencerConfig,
+    SequencerInput, TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2, Transition,
 };
 use fsw_interface::modes::*;
 
@@ -48,6 +48,7 @@ fn input(t_ns: u64, height_m: f64, descent_mps: f64) -> SequencerInput {
         deploy_switch_deployed: false,
         rotor_speed_radps: Some(0.0),
         specific_force_mps2: Some(9.8),
+        rotor_speed_estimate_radps: None,
     }
 }
 
@@ -137,6 +138,36 @@ fn a_dynamic_pressure_that_stays_above_the_limit_delays_the_deploy_by_the_bounde
     let t = expect(t, Mode::Armed, Mode::Deploy, REASON_DEPLOY_ALTITUDE);
     assert_eq!(t.sim_time_ns, 2 * S);
     assert!(t.reason.contains("deployed anyway"), "{}", t.reason);
+}
+
+#[test]
+fn a_growing_dynamic_pressure_deploys_early_above_the_deploy_altitude() {
+    // Limit 600 Pa, so the early deploy comes at DEPLOY_Q_MARGIN x 600 = 480 Pa
+    // while the fall still accelerates (drag below the weight).
+    assert_eq!(DEPLOY_Q_MARGIN, 0.8);
+    let accelerating = |mut i: SequencerInput| {
+        i.specific_force_mps2 = Some(5.0);
+        i
+    };
+    let mut seq = Sequencer::new(config());
+    // q = 0.6 x 27^2 = 437 Pa: below the margin, no deploy above 500 m.
+    assert_eq!(seq.step(&accelerating(input(S, 600.0, 27.0))), None);
+    // q = 505 Pa: above the margin, deployed at once although 90 m above.
+    let t = seq.step(&accelerating(input(2 * S, 590.0, 29.0)));
+    let t = expect(t, Mode::Armed, Mode::Deploy, REASON_DEPLOY_ALTITUDE);
+    assert!(t.reason.contains("deployed early"), "{}", t.reason);
+    // At its terminal speed (drag = weight) q no longer grows: no early deploy.
+    let mut seq = Sequencer::new(config());
+    assert_eq!(seq.step(&input(S, 590.0, 29.0)), None);
+    // Without an IMU the fall is taken as accelerating.
+    let mut i = input(S, 590.0, 29.0);
+    i.specific_force_mps2 = None;
+    expect(
+        seq.step(&i),
+        Mode::Armed,
+        Mode::Deploy,
+        REASON_DEPLOY_ALTITUDE,
+    );
 }
 
 #[test]

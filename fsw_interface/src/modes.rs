@@ -67,6 +67,19 @@ pub const REASON_SENSOR_TACH_IMPLAUSIBLE: u32 = 15;
 /// and the IMU-propagated estimate; GNSS is dropped from now on.
 pub const REASON_SENSOR_GNSS_INCONSISTENT: u32 = 16;
 
+/// Reason (while a mode lasts): the altimeter's range does not follow the
+/// estimated height; the altimeter is dropped from now on.
+pub const REASON_SENSOR_ALTIMETER_INCONSISTENT: u32 = 17;
+
+/// Reason (while a mode lasts): the tachometer's reading stays frozen while
+/// the collective moves the rotor; the tachometer is dropped from now on.
+pub const REASON_SENSOR_TACH_STUCK: u32 = 18;
+
+/// Reason (while a mode lasts): at its acquisition the altimeter found the
+/// barometric height off by more than a few metres; the barometer is
+/// re-referenced to it.
+pub const REASON_SENSOR_BARO_OFFSET: u32 = 19;
+
 /// First code an FSW may use for its own modes or reasons.
 pub const FIRST_CUSTOM_CODE: u32 = 1000;
 
@@ -110,6 +123,13 @@ pub fn reason_text(code: u32) -> Option<&'static str> {
         REASON_SENSOR_GNSS_INCONSISTENT => {
             "sensor fault: GNSS disagrees with barometer and IMU, GNSS dropped"
         }
+        REASON_SENSOR_ALTIMETER_INCONSISTENT => {
+            "sensor fault: altimeter does not follow the estimated height, dropped"
+        }
+        REASON_SENSOR_TACH_STUCK => "sensor fault: tachometer frozen, rotor speed estimated",
+        REASON_SENSOR_BARO_OFFSET => {
+            "sensor fault: barometer off the altimeter, re-referenced to it"
+        }
         _ => return None,
     })
 }
@@ -129,6 +149,6 @@ mod tests {
         assert_eq!(mode_name(MODE_FLARE), Some("FLARE"));
         assert_eq!(mode_name(FIRST_CUSTOM_CODE), None);
         assert_eq!(reason_text(FIRST_CUSTOM_CODE + 3), None);
-        assert!((0..=REASON_SENSOR_GNSS_INCONSISTENT).all(|c| reason_text(c).is_some()));
+        assert!((0..=REASON_SENSOR_BARO_OFFSET).all(|c| reason_text(c).is_some()));
     }
 }

@@ -77,9 +77,9 @@ fn the_flare_at_least_halves_the_touchdown_speed_and_rpm_stays_in_its_limits() {
 }
 
 #[test]
-fn deployment_waits_a_bounded_time_for_the_dynamic_pressure_limit() {
+fn deployment_comes_early_rather_than_above_the_dynamic_pressure_limit() {
     // The baseline's default limit (800 Pa) is above the ~460-490 Pa met at the
-    // deploy height: it deploys, below the limit.
+    // deploy height: it deploys there, below the limit.
     let s = read_summary(&run_baseline_with("recovery-q-default", |t| t));
     let limit = tests::scenario_number(
         &scenario_text("baseline"),
@@ -88,22 +88,27 @@ fn deployment_waits_a_bounded_time_for_the_dynamic_pressure_limit() {
     );
     let q = number(&s, "deploy_dynamic_pressure_pa");
     assert!(q < limit, "deployed at {q} Pa, limit {limit} Pa");
-    // A limit below what the free fall reaches at the deploy height (and ever
-    // after, since q only grows in a fall): the FSW waits its bounded 1 s
-    // (fsw::sequencer::DEPLOY_Q_WAIT_S) below the deploy altitude for q to
-    // fall, then deploys anyway rather than fall ballistic, and lands.
+    // A limit below what the free fall reaches at the deploy height: q grows
+    // in the fall, so the FSW deploys early, above the deploy height, once its
+    // estimate reaches fsw::sequencer::DEPLOY_Q_MARGIN (0.8) of the limit, and
+    // the plant's q at the rotor's release (the truth, with the latch delay)
+    // stays below the limit; the vehicle lands.
     let out = run_baseline_with("recovery-q-low", |t| {
-        set_scenario_key(&t, "fsw", "deploy_max_dynamic_pressure_pa", Some("450.0"))
+        set_scenario_key(&t, "fsw", "deploy_max_dynamic_pressure_pa", Some("400.0"))
     });
     let low = read_summary(&out);
     assert_eq!(low["outcome"], "landed");
-    let delay_s = number(&low, "deploy_time_s") - number(&s, "deploy_time_s");
-    assert!(
-        (0.95..1.1).contains(&delay_s),
-        "deploy delayed by {delay_s} s"
-    );
     let q_low = number(&low, "deploy_dynamic_pressure_pa");
-    assert!(q_low > 450.0 && q_low > q, "deployed at {q_low} Pa");
+    assert!(
+        (0.7 * 400.0..400.0).contains(&q_low),
+        "deployed at {q_low} Pa, limit 400 Pa"
+    );
+    assert!(
+        number(&low, "deploy_time_s") < number(&s, "deploy_time_s"),
+        "not deployed early"
+    );
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    assert!(events.contains("deployed early"), "{events}");
     let touchdown = number(&low, "touchdown_vertical_speed_mps");
     assert!(touchdown < 5.0, "touchdown {touchdown} m/s");
 }
