@@ -7,7 +7,7 @@
 //! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa`, or q still above it [`DEPLOY_Q_WAIT_S`] after the height was passed, or, above that height, q at [`DEPLOY_Q_MARGIN`] of its limit while the fall accelerates (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
 //! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); [`DEPLOY_TIMEOUT_S`] in DEPLOY (TIMEOUT) |
 //! | SPIN_UP | AUTOROTATION | rotor speed >= `spin_up_fraction` x set point (ROTOR_SPUN_UP); `spin_up_timeout_s` in SPIN_UP (TIMEOUT) |
-//! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, below [`crate::flare::FLARE_MAX_HEIGHT_M`], flare-aware time to impact ([`crate::flare`]) < `flare_time_to_impact_s` (TIME_TO_IMPACT) |
+//! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, below [`crate::flare::FLARE_MAX_HEIGHT_M`], flare-aware time to impact ([`crate::flare`]) < `flare_time_to_impact_s`, plus [`DEGRADED_FLARE_LEAD_S`] without the altimeter or the IMU (TIME_TO_IMPACT) |
 //! | SPIN_UP, AUTOROTATION | SAFE | rotor speed invalid for [`TACH_LOSS_TIMEOUT_S`] (SENSOR_INVALID) |
 //! | SAFE | FLARE | as from AUTOROTATION, on the rotor speed estimated from the map ([`crate::rotor_speed`]) |
 //! | SPIN_UP .. FLARE, SAFE | TOUCHDOWN | touchdown detected (TOUCHDOWN_DETECTED) |
@@ -213,6 +213,24 @@ pub const DEPLOY_Q_MARGIN: f64 = 0.8;
 /// A fall accelerates (q still grows) while the IMU's specific force, the
 /// drag per unit mass, stays below this, m/s^2 (0.9 g).
 pub const DEPLOY_ACCELERATING_SPECIFIC_FORCE_MPS2: f64 = 0.9 * 9.806_65;
+
+/// Added to the flare's trigger lead when the height near the ground comes
+/// without the altimeter or the speed without the IMU, s: the estimate is
+/// then late and coarse, and a flare that starts earlier and gentler has
+/// room to correct it (on the baseline, altimeter garbage lands at 3.7 m/s
+/// with a 0.4 s lead and 5.0 m/s with 0.1 s; NaN accelerometer readings 3.9
+/// and 4.8 m/s).
+pub const DEGRADED_FLARE_LEAD_S: f64 = 0.3;
+
+/// True when the altimeter has no weight in the frame's height within its
+/// blend range ([`crate::estimator::ALTIMETER_BLEND_TOP_M`]), or there is no
+/// IMU reading.
+fn degraded_height(input: &SequencerInput) -> bool {
+    let e = &input.estimate;
+    let no_altimeter = e.altimeter_weight == 0.0
+        && e.height_above_ground_m < crate::estimator::ALTIMETER_BLEND_TOP_M;
+    no_altimeter || input.specific_force_mps2.is_none()
+}
 
 /// A wanted change: target, reason code, reason text.
 type Exit = (Mode, u32, String);
@@ -421,13 +439,17 @@ impl Sequencer {
                 -estimate.vertical_speed_up_mps,
                 decel_mps2,
             )
-            && tti_s < self.config.flare_time_to_impact_s
+            && let lead_s = self.config.flare_time_to_impact_s
+                + if degraded_height(input) {
+                    DEGRADED_FLARE_LEAD_S
+                } else {
+                    0.0
+                }
+            && tti_s < lead_s
         {
             let text = format!(
-                "time to the flare's braking height {tti_s:.2} s (height {:.1} m, descent {:.1} m/s, deceleration {decel_mps2:.1} m/s^2) below {:.2} s",
-                estimate.height_above_ground_m,
-                -estimate.vertical_speed_up_mps,
-                self.config.flare_time_to_impact_s
+                "time to the flare's braking height {tti_s:.2} s (height {:.1} m, descent {:.1} m/s, deceleration {decel_mps2:.1} m/s^2) below {lead_s:.2} s",
+                estimate.height_above_ground_m, -estimate.vertical_speed_up_mps,
             );
             return Some((Mode::Flare, REASON_TIME_TO_IMPACT, text));
         }

@@ -3,8 +3,9 @@
 use fsw::estimator::Estimate;
 use fsw::flare::{FLARE_DECELERATION_MPS2, FLARE_TOUCHDOWN_SPEED_MPS, FlareProfile};
 use fsw::sequencer::{
-    DEPLOY_Q_MARGIN, DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer, SequencerConfig,
-    SequencerInput, TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2, Transition,
+    DEGRADED_FLARE_LEAD_S, DEPLOY_Q_MARGIN, DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer,
+    SequencerConfig, SequencerInput, TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2,
+    Transition,
 };
 use fsw_interface::modes::*;
 
@@ -41,7 +42,7 @@ fn input(t_ns: u64, height_m: f64, descent_mps: f64) -> SequencerInput {
             density_kgpm3: Some(1.2),
             baro_height_m: Some(height_m),
             measured_height_m: Some(height_m),
-            altimeter_weight: 0.0,
+            altimeter_weight: 1.0,
             accel_bias_mps2: 0.0,
             initialized: true,
         },
@@ -305,6 +306,32 @@ fn safe_flares_blind_at_the_design_deceleration() {
     i.estimate.height_above_ground_m = h_b + 12.0 * 0.45;
     let t = seq.step(&i);
     expect(t, Mode::Safe, Mode::Flare, REASON_TIME_TO_IMPACT);
+}
+
+#[test]
+fn without_the_altimeter_or_the_imu_the_flare_starts_its_degraded_lead_earlier() {
+    // Tach reads 0 rad/s here: the design deceleration at the floor of its range.
+    let decel = config().flare_profile.deceleration_mps2(Some(0.0));
+    let h_b = (144.0 - FLARE_TOUCHDOWN_SPEED_MPS.powi(2)) / (2.0 * decel);
+    let lead = config().flare_time_to_impact_s;
+    let at = |extra_s: f64, edit: &dyn Fn(&mut SequencerInput)| {
+        let mut seq = sequencer_in(Mode::Autorotation);
+        let mut i = input(3 * S, h_b + 12.0 * (lead + extra_s), 12.0);
+        edit(&mut i);
+        seq.step(&i).map(|t| t.to)
+    };
+    let nominal = |_: &mut SequencerInput| {};
+    let no_altimeter = |i: &mut SequencerInput| i.estimate.altimeter_weight = 0.0;
+    let no_imu = |i: &mut SequencerInput| i.specific_force_mps2 = None;
+    assert_eq!(at(0.05, &nominal), None);
+    assert_eq!(at(-0.05, &nominal), Some(Mode::Flare));
+    for degraded in [&no_altimeter as &dyn Fn(&mut SequencerInput), &no_imu] {
+        assert_eq!(at(DEGRADED_FLARE_LEAD_S + 0.05, degraded), None);
+        assert_eq!(
+            at(DEGRADED_FLARE_LEAD_S - 0.05, degraded),
+            Some(Mode::Flare)
+        );
+    }
 }
 
 #[test]

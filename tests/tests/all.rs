@@ -29,6 +29,8 @@ mod physics_runs;
 mod plot_cli;
 #[path = "recovery.rs"]
 mod recovery;
+#[path = "recovery_faults.rs"]
+mod recovery_faults;
 #[path = "report_cli.rs"]
 mod report_cli;
 #[path = "rotor_flap_gust.rs"]

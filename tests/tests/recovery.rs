@@ -107,8 +107,11 @@ fn deployment_comes_early_rather_than_above_the_dynamic_pressure_limit() {
         number(&low, "deploy_time_s") < number(&s, "deploy_time_s"),
         "not deployed early"
     );
-    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
-    assert!(events.contains("deployed early"), "{events}");
+    // Released above the deploy height the FSW was given.
+    let deploy_height =
+        tests::scenario_number(&scenario_text("baseline"), "fsw", "deploy_altitude_m");
+    let released_m = number(&low, "deploy_altitude_m");
+    assert!(released_m > deploy_height, "released at {released_m} m");
     let touchdown = number(&low, "touchdown_vertical_speed_mps");
     assert!(touchdown < 5.0, "touchdown {touchdown} m/s");
 }
