@@ -17,6 +17,8 @@ mod aero_aerodas;
 mod aero_builtin;
 #[path = "aero_database.rs"]
 mod aero_database;
+#[path = "aero_reverse_flow.rs"]
+mod aero_reverse_flow;
 #[path = "aero_table.rs"]
 mod aero_table;
 #[path = "atmosphere.rs"]
@@ -75,6 +77,8 @@ mod rotor_flap;
 mod rotor_flap_scenario;
 #[path = "rotor_geometry_mass.rs"]
 mod rotor_geometry_mass;
+#[path = "rotor_hot_path.rs"]
+mod rotor_hot_path;
 #[path = "rotor_inflow.rs"]
 mod rotor_inflow;
 #[path = "runner.rs"]
