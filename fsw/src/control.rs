@@ -36,6 +36,12 @@ use crate::rotor_map;
 use crate::sequencer::Mode;
 use fsw_interface::messages::{DEPLOY_REQUEST_DEPLOY, DEPLOY_REQUEST_NONE};
 
+/// Time constant of the flare's trim on the measured acceleration, s (four
+/// servo time constants).
+pub const FLARE_TRIM_TIME_CONSTANT_S: f64 = 0.2;
+/// The flare's trim stays within this of the thrust model's collective, rad (6 deg).
+pub const FLARE_TRIM_LIMIT_RAD: f64 = 6.0 * std::f64::consts::PI / 180.0;
+
 /// Fraction of the way from the underspeed limit to the set point where the
 /// flare's underspeed guard starts lowering the collective.
 pub const FLARE_GUARD_FRACTION: f64 = 0.25;
@@ -190,6 +196,10 @@ pub struct Controller {
     /// Roll and pitch change since the pre-flare spin-up began, from the
     /// gyro (small-angle Euler rates), rad.
     preflare_tilt_rad: [f64; 2],
+    /// IMU specific force along body z of the last frame, m/s^2 (None without an IMU).
+    specific_force_z_mps2: Option<f64>,
+    /// The flare's collective trim from the measured acceleration, rad.
+    flare_trim_rad: f64,
     /// The pre-flare spin-up was stopped (the vehicle started to tilt): governed to the flare.
     preflare_aborted: bool,
     flare_rad: f64,
@@ -213,6 +223,8 @@ impl Controller {
             governor_min_rad: tuning.governor_min_rad,
             body_rates_radps: [0.0; 3],
             preflare_tilt_rad: [0.0; 2],
+            specific_force_z_mps2: None,
+            flare_trim_rad: 0.0,
             preflare_aborted: false,
             flare_rad: params.flare_collective_rad,
             touchdown_rad: tuning.touchdown_collective_rad,
@@ -239,6 +251,17 @@ impl Controller {
         self.body_rates_radps = rates_radps
             .filter(|r| r.iter().all(|x| x.is_finite()))
             .unwrap_or([0.0; 3]);
+    }
+
+    /// Notes the frame's IMU specific force along body z (FRD), m/s^2, when
+    /// valid: the flare trims its thrust model on the measured acceleration.
+    pub fn note_specific_force_z(&mut self, f_z_mps2: Option<f64>) {
+        self.specific_force_z_mps2 = f_z_mps2.filter(|f| f.is_finite());
+    }
+
+    /// The flare's collective trim from the measured acceleration, rad.
+    pub fn flare_trim_rad(&self) -> f64 {
+        self.flare_trim_rad
     }
 
     /// Roll and pitch change since the pre-flare spin-up began, rad.
@@ -296,7 +319,7 @@ impl Controller {
             (Mode::Autorotation, _) if self.preflare_aborted => self.governor.hold_rad(),
             (Mode::Autorotation, Some(w)) => self.governor.update(w, dt_s, density_kgpm3),
             (Mode::Autorotation, None) => self.governor.hold_rad(),
-            (Mode::Flare, w) => self.flare_command_rad(w, estimate),
+            (Mode::Flare, w) => self.flare_command_rad(w, estimate, dt_s),
             (Mode::Touchdown, _) => self.touchdown_rad,
         };
         let collective_cmd_rad = collective_cmd_rad.clamp(self.min_rad, self.max_rad);
@@ -324,7 +347,12 @@ impl Controller {
 
     /// The flare's collective: profile tracking ([`crate::flare`]) capped by
     /// the underspeed guard, rad.
-    fn flare_command_rad(&mut self, rotor_speed_radps: Option<f64>, estimate: &Estimate) -> f64 {
+    fn flare_command_rad(
+        &mut self,
+        rotor_speed_radps: Option<f64>,
+        estimate: &Estimate,
+        dt_s: f64,
+    ) -> f64 {
         let descent_mps = -estimate.vertical_speed_up_mps;
         let required_mps2 =
             flare::required_deceleration_mps2(estimate.height_above_ground_m, descent_mps);
@@ -335,7 +363,19 @@ impl Controller {
                 let rho = estimate
                     .density_kgpm3
                     .unwrap_or(rotor_map::SEA_LEVEL_DENSITY_KGPM3);
-                rotor_map::flare_collective_for_thrust_rad(thrust_n, w, rho)
+                // Trim on the measured thrust acceleration (-f_z - g): the
+                // model's error (camber, the descent's inflow at low pitch)
+                // is integrated out over FLARE_TRIM_TIME_CONSTANT_S.
+                if let Some(f_z) = self.specific_force_z_mps2 {
+                    let measured_mps2 = -f_z - G0_MPS2;
+                    let per_rad =
+                        rotor_map::flare_thrust_n(1.0, w, rho) / rotor_map::NOMINAL_MASS_KG;
+                    self.flare_trim_rad = (self.flare_trim_rad
+                        + (accel_mps2 - measured_mps2) / per_rad * dt_s
+                            / FLARE_TRIM_TIME_CONSTANT_S)
+                        .clamp(-FLARE_TRIM_LIMIT_RAD, FLARE_TRIM_LIMIT_RAD);
+                }
+                rotor_map::flare_collective_for_thrust_rad(thrust_n, w, rho) + self.flare_trim_rad
             }
             None => self.flare_rad,
         };

@@ -196,6 +196,7 @@ impl FlightComputer {
         let rates = frame.imu_rate_body_radps;
         self.controller
             .note_body_rates(valid(VALID_IMU).then_some(rates));
+        self.controller.note_specific_force_z(imu.map(|f| f[2]));
         // SAFE and FLARE fly on the estimated rotor speed when the tachometer
         // is out; the governor only on a reading.
         let control_speed_radps = match mode {

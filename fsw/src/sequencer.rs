@@ -206,9 +206,10 @@ pub const DEPLOY_Q_WAIT_S: f64 = 1.0;
 /// Above the deploy altitude the rotor is deployed early once the estimated
 /// dynamic pressure reaches this fraction of its limit while the fall still
 /// accelerates: the margin covers the estimate's error (the wind and the
-/// turbulence the FSW cannot see, about 10 % of q at 8 m/s of wind and
-/// moderate turbulence) and the growth of q over the deploy latency.
-pub const DEPLOY_Q_MARGIN: f64 = 0.8;
+/// turbulence the FSW cannot see: in a 40-run `baseline_mc` sample the
+/// plant's q at the release reached 1.35 times the FSW's estimate) and the
+/// growth of q over the deploy latency.
+pub const DEPLOY_Q_MARGIN: f64 = 0.65;
 
 /// A fall accelerates (q still grows) while the IMU's specific force, the
 /// drag per unit mass, stays below this, m/s^2 (0.9 g).

@@ -143,18 +143,18 @@ fn a_dynamic_pressure_that_stays_above_the_limit_delays_the_deploy_by_the_bounde
 
 #[test]
 fn a_growing_dynamic_pressure_deploys_early_above_the_deploy_altitude() {
-    // Limit 600 Pa, so the early deploy comes at DEPLOY_Q_MARGIN x 600 = 480 Pa
+    // Limit 600 Pa, so the early deploy comes at DEPLOY_Q_MARGIN x 600 = 390 Pa
     // while the fall still accelerates (drag below the weight).
-    assert_eq!(DEPLOY_Q_MARGIN, 0.8);
+    assert_eq!(DEPLOY_Q_MARGIN, 0.65);
     let accelerating = |mut i: SequencerInput| {
         i.specific_force_mps2 = Some(5.0);
         i
     };
     let mut seq = Sequencer::new(config());
-    // q = 0.6 x 27^2 = 437 Pa: below the margin, no deploy above 500 m.
-    assert_eq!(seq.step(&accelerating(input(S, 600.0, 27.0))), None);
-    // q = 505 Pa: above the margin, deployed at once although 90 m above.
-    let t = seq.step(&accelerating(input(2 * S, 590.0, 29.0)));
+    // q = 0.6 x 25^2 = 375 Pa: below the margin, no deploy above 500 m.
+    assert_eq!(seq.step(&accelerating(input(S, 600.0, 25.0))), None);
+    // q = 406 Pa: above the margin, deployed at once although 90 m above.
+    let t = seq.step(&accelerating(input(2 * S, 590.0, 26.0)));
     let t = expect(t, Mode::Armed, Mode::Deploy, REASON_DEPLOY_ALTITUDE);
     assert!(t.reason.contains("deployed early"), "{}", t.reason);
     // At its terminal speed (drag = weight) q no longer grows: no early deploy.

@@ -90,7 +90,7 @@ fn deployment_comes_early_rather_than_above_the_dynamic_pressure_limit() {
     assert!(q < limit, "deployed at {q} Pa, limit {limit} Pa");
     // A limit below what the free fall reaches at the deploy height: q grows
     // in the fall, so the FSW deploys early, above the deploy height, once its
-    // estimate reaches fsw::sequencer::DEPLOY_Q_MARGIN (0.8) of the limit, and
+    // estimate reaches fsw::sequencer::DEPLOY_Q_MARGIN (0.65) of the limit, and
     // the plant's q at the rotor's release (the truth, with the latch delay)
     // stays below the limit; the vehicle lands.
     let out = run_baseline_with("recovery-q-low", |t| {
@@ -100,7 +100,7 @@ fn deployment_comes_early_rather_than_above_the_dynamic_pressure_limit() {
     assert_eq!(low["outcome"], "landed");
     let q_low = number(&low, "deploy_dynamic_pressure_pa");
     assert!(
-        (0.7 * 400.0..400.0).contains(&q_low),
+        (0.5 * 400.0..400.0).contains(&q_low),
         "deployed at {q_low} Pa, limit 400 Pa"
     );
     assert!(
