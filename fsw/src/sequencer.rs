@@ -4,12 +4,12 @@
 //!
 //! | from | to | guard (reason) |
 //! |---|---|---|
-//! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa`, or q still above it [`DEPLOY_Q_WAIT_S`] after the height was passed (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
+//! | ARMED | DEPLOY | deploy switch reads deployed (DEPLOY_SWITCH); valid baro, height < `deploy_altitude_m` and q < `deploy_max_dynamic_pressure_pa`, or q still above it [`DEPLOY_Q_WAIT_S`] after the height was passed, or, above that height, q at [`DEPLOY_Q_MARGIN`] of its limit while the fall accelerates (DEPLOY_ALTITUDE); baro invalid and t >= `backup_deploy_time_s` (BACKUP_TIMER) |
 //! | DEPLOY | SPIN_UP | deploy switch reads deployed (DEPLOY_SWITCH); [`DEPLOY_TIMEOUT_S`] in DEPLOY (TIMEOUT) |
 //! | SPIN_UP | AUTOROTATION | rotor speed >= `spin_up_fraction` x set point (ROTOR_SPUN_UP); `spin_up_timeout_s` in SPIN_UP (TIMEOUT) |
-//! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, below [`crate::flare::FLARE_MAX_HEIGHT_M`], flare-aware time to impact ([`crate::flare`]) < `flare_time_to_impact_s` (TIME_TO_IMPACT) |
+//! | SPIN_UP, AUTOROTATION | FLARE | flare enabled, below [`crate::flare::FLARE_MAX_HEIGHT_M`], flare-aware time to impact ([`crate::flare`]) < `flare_time_to_impact_s`, plus [`DEGRADED_FLARE_LEAD_S`] without the altimeter or the IMU (TIME_TO_IMPACT) |
 //! | SPIN_UP, AUTOROTATION | SAFE | rotor speed invalid for [`TACH_LOSS_TIMEOUT_S`] (SENSOR_INVALID) |
-//! | SAFE | FLARE | as from AUTOROTATION, without a rotor speed (a blind flare) |
+//! | SAFE | FLARE | as from AUTOROTATION, on the rotor speed estimated from the map ([`crate::rotor_speed`]) |
 //! | SPIN_UP .. FLARE, SAFE | TOUCHDOWN | touchdown detected (TOUCHDOWN_DETECTED) |
 //!
 //! Touchdown: estimated height below [`TOUCHDOWN_HEIGHT_M`] and |vertical speed|
@@ -119,6 +119,9 @@ pub struct SequencerInput {
     pub rotor_speed_radps: Option<f64>,
     /// Magnitude of the IMU specific force, m/s^2, when the IMU is valid.
     pub specific_force_mps2: Option<f64>,
+    /// The rotor speed estimate without a tachometer ([`crate::rotor_speed`]),
+    /// rad/s: SAFE plans its flare on it.
+    pub rotor_speed_estimate_radps: Option<f64>,
 }
 
 /// One mode change.
@@ -199,6 +202,36 @@ pub struct Sequencer {
 /// under its limit, s: in a fall q only grows, so waiting longer loses height
 /// and never brings it down; after this the rotor is deployed anyway.
 pub const DEPLOY_Q_WAIT_S: f64 = 1.0;
+
+/// Above the deploy altitude the rotor is deployed early once the estimated
+/// dynamic pressure reaches this fraction of its limit while the fall still
+/// accelerates: the margin covers the estimate's error (the wind and the
+/// turbulence the FSW cannot see: in a 40-run `baseline_mc` sample the
+/// plant's q at the release reached 1.35 times the FSW's estimate) and the
+/// growth of q over the deploy latency.
+pub const DEPLOY_Q_MARGIN: f64 = 0.65;
+
+/// A fall accelerates (q still grows) while the IMU's specific force, the
+/// drag per unit mass, stays below this, m/s^2 (0.9 g).
+pub const DEPLOY_ACCELERATING_SPECIFIC_FORCE_MPS2: f64 = 0.9 * 9.806_65;
+
+/// Added to the flare's trigger lead when the height near the ground comes
+/// without the altimeter or the speed without the IMU, s: the estimate is
+/// then late and coarse, and a flare that starts earlier and gentler has
+/// room to correct it (on the baseline, altimeter garbage lands at 3.7 m/s
+/// with a 0.4 s lead and 5.0 m/s with 0.1 s; NaN accelerometer readings 3.9
+/// and 4.8 m/s).
+pub const DEGRADED_FLARE_LEAD_S: f64 = 0.3;
+
+/// True when the altimeter has no weight in the frame's height within its
+/// blend range ([`crate::estimator::ALTIMETER_BLEND_TOP_M`]), or there is no
+/// IMU reading.
+fn degraded_height(input: &SequencerInput) -> bool {
+    let e = &input.estimate;
+    let no_altimeter = e.altimeter_weight == 0.0
+        && e.height_above_ground_m < crate::estimator::ALTIMETER_BLEND_TOP_M;
+    no_altimeter || input.specific_force_mps2.is_none()
+}
 
 /// A wanted change: target, reason code, reason text.
 type Exit = (Mode, u32, String);
@@ -306,7 +339,20 @@ impl Sequencer {
             let limit_m = self.config.deploy_altitude_m;
             let q_limit_pa = self.config.deploy_max_dynamic_pressure_pa;
             if height_m >= limit_m {
-                return None;
+                // Still above the deploy altitude: deploy early when q, still
+                // growing in the fall (specific force below the weight's),
+                // reaches DEPLOY_Q_MARGIN of its limit, since it would pass the
+                // limit before the deploy altitude.
+                let accelerating = input
+                    .specific_force_mps2
+                    .is_none_or(|f| f < DEPLOY_ACCELERATING_SPECIFIC_FORCE_MPS2);
+                let early_pa = DEPLOY_Q_MARGIN * q_limit_pa;
+                return (accelerating && q_pa >= early_pa).then(|| {
+                    let text = format!(
+                        "height {height_m:.1} m above deploy altitude {limit_m:.1} m, but q {q_pa:.0} Pa reached {early_pa:.0} Pa ({DEPLOY_Q_MARGIN} of the {q_limit_pa:.0} Pa limit) and still growing: deployed early"
+                    );
+                    (Mode::Deploy, REASON_DEPLOY_ALTITUDE, text)
+                });
             }
             if q_pa < q_limit_pa {
                 let text = format!(
@@ -371,19 +417,21 @@ impl Sequencer {
         })
     }
 
-    /// Out of SAFE: touchdown, or a blind flare (no rotor speed: the design
-    /// deceleration without one and the flare collective).
+    /// Out of SAFE: touchdown, or the flare planned on the estimated rotor
+    /// speed (the design deceleration without one).
     fn safe_exit(&self, input: &SequencerInput) -> Option<Exit> {
-        touchdown_exit(&self.config, input).or_else(|| self.flare_exit(input))
+        touchdown_exit(&self.config, input)
+            .or_else(|| self.flare_exit(input, input.rotor_speed_estimate_radps))
     }
 
-    /// The flare, when its flare-aware time to impact has come.
-    fn flare_exit(&self, input: &SequencerInput) -> Option<Exit> {
+    /// The flare, when its flare-aware time to impact at the rotor speed
+    /// `rotor_speed_radps` has come.
+    fn flare_exit(&self, input: &SequencerInput, rotor_speed_radps: Option<f64>) -> Option<Exit> {
         let estimate = &input.estimate;
         let decel_mps2 = self
             .config
             .flare_profile
-            .deceleration_mps2(input.rotor_speed_radps);
+            .deceleration_mps2(rotor_speed_radps);
         if self.config.flare_enabled
             && estimate.initialized
             && estimate.height_above_ground_m < flare::FLARE_MAX_HEIGHT_M
@@ -392,13 +440,17 @@ impl Sequencer {
                 -estimate.vertical_speed_up_mps,
                 decel_mps2,
             )
-            && tti_s < self.config.flare_time_to_impact_s
+            && let lead_s = self.config.flare_time_to_impact_s
+                + if degraded_height(input) {
+                    DEGRADED_FLARE_LEAD_S
+                } else {
+                    0.0
+                }
+            && tti_s < lead_s
         {
             let text = format!(
-                "time to the flare's braking height {tti_s:.2} s (height {:.1} m, descent {:.1} m/s, deceleration {decel_mps2:.1} m/s^2) below {:.2} s",
-                estimate.height_above_ground_m,
-                -estimate.vertical_speed_up_mps,
-                self.config.flare_time_to_impact_s
+                "time to the flare's braking height {tti_s:.2} s (height {:.1} m, descent {:.1} m/s, deceleration {decel_mps2:.1} m/s^2) below {lead_s:.2} s",
+                estimate.height_above_ground_m, -estimate.vertical_speed_up_mps,
             );
             return Some((Mode::Flare, REASON_TIME_TO_IMPACT, text));
         }
@@ -410,7 +462,7 @@ impl Sequencer {
         if let Some(exit) = touchdown_exit(&self.config, input) {
             return Some(exit);
         }
-        if let Some(exit) = self.flare_exit(input) {
+        if let Some(exit) = self.flare_exit(input, input.rotor_speed_radps) {
             return Some(exit);
         }
         let lost_s = self.tach_lost_s(input.estimate.sim_time_ns);

@@ -3,8 +3,9 @@
 use fsw::estimator::Estimate;
 use fsw::flare::{FLARE_DECELERATION_MPS2, FLARE_TOUCHDOWN_SPEED_MPS, FlareProfile};
 use fsw::sequencer::{
-    DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer, SequencerConfig, SequencerInput,
-    TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2, Transition,
+    DEGRADED_FLARE_LEAD_S, DEPLOY_Q_MARGIN, DEPLOY_Q_WAIT_S, DEPLOY_TIMEOUT_S, Mode, Sequencer,
+    SequencerConfig, SequencerInput, TACH_LOSS_TIMEOUT_S, TOUCHDOWN_SPECIFIC_FORCE_MPS2,
+    Transition,
 };
 use fsw_interface::modes::*;
 
@@ -41,13 +42,14 @@ fn input(t_ns: u64, height_m: f64, descent_mps: f64) -> SequencerInput {
             density_kgpm3: Some(1.2),
             baro_height_m: Some(height_m),
             measured_height_m: Some(height_m),
-            altimeter_weight: 0.0,
+            altimeter_weight: 1.0,
             accel_bias_mps2: 0.0,
             initialized: true,
         },
         deploy_switch_deployed: false,
         rotor_speed_radps: Some(0.0),
         specific_force_mps2: Some(9.8),
+        rotor_speed_estimate_radps: None,
     }
 }
 
@@ -137,6 +139,36 @@ fn a_dynamic_pressure_that_stays_above_the_limit_delays_the_deploy_by_the_bounde
     let t = expect(t, Mode::Armed, Mode::Deploy, REASON_DEPLOY_ALTITUDE);
     assert_eq!(t.sim_time_ns, 2 * S);
     assert!(t.reason.contains("deployed anyway"), "{}", t.reason);
+}
+
+#[test]
+fn a_growing_dynamic_pressure_deploys_early_above_the_deploy_altitude() {
+    // Limit 600 Pa, so the early deploy comes at DEPLOY_Q_MARGIN x 600 = 390 Pa
+    // while the fall still accelerates (drag below the weight).
+    assert_eq!(DEPLOY_Q_MARGIN, 0.65);
+    let accelerating = |mut i: SequencerInput| {
+        i.specific_force_mps2 = Some(5.0);
+        i
+    };
+    let mut seq = Sequencer::new(config());
+    // q = 0.6 x 25^2 = 375 Pa: below the margin, no deploy above 500 m.
+    assert_eq!(seq.step(&accelerating(input(S, 600.0, 25.0))), None);
+    // q = 406 Pa: above the margin, deployed at once although 90 m above.
+    let t = seq.step(&accelerating(input(2 * S, 590.0, 26.0)));
+    let t = expect(t, Mode::Armed, Mode::Deploy, REASON_DEPLOY_ALTITUDE);
+    assert!(t.reason.contains("deployed early"), "{}", t.reason);
+    // At its terminal speed (drag = weight) q no longer grows: no early deploy.
+    let mut seq = Sequencer::new(config());
+    assert_eq!(seq.step(&input(S, 590.0, 29.0)), None);
+    // Without an IMU the fall is taken as accelerating.
+    let mut i = input(S, 590.0, 29.0);
+    i.specific_force_mps2 = None;
+    expect(
+        seq.step(&i),
+        Mode::Armed,
+        Mode::Deploy,
+        REASON_DEPLOY_ALTITUDE,
+    );
 }
 
 #[test]
@@ -274,6 +306,32 @@ fn safe_flares_blind_at_the_design_deceleration() {
     i.estimate.height_above_ground_m = h_b + 12.0 * 0.45;
     let t = seq.step(&i);
     expect(t, Mode::Safe, Mode::Flare, REASON_TIME_TO_IMPACT);
+}
+
+#[test]
+fn without_the_altimeter_or_the_imu_the_flare_starts_its_degraded_lead_earlier() {
+    // Tach reads 0 rad/s here: the design deceleration at the floor of its range.
+    let decel = config().flare_profile.deceleration_mps2(Some(0.0));
+    let h_b = (144.0 - FLARE_TOUCHDOWN_SPEED_MPS.powi(2)) / (2.0 * decel);
+    let lead = config().flare_time_to_impact_s;
+    let at = |extra_s: f64, edit: &dyn Fn(&mut SequencerInput)| {
+        let mut seq = sequencer_in(Mode::Autorotation);
+        let mut i = input(3 * S, h_b + 12.0 * (lead + extra_s), 12.0);
+        edit(&mut i);
+        seq.step(&i).map(|t| t.to)
+    };
+    let nominal = |_: &mut SequencerInput| {};
+    let no_altimeter = |i: &mut SequencerInput| i.estimate.altimeter_weight = 0.0;
+    let no_imu = |i: &mut SequencerInput| i.specific_force_mps2 = None;
+    assert_eq!(at(0.05, &nominal), None);
+    assert_eq!(at(-0.05, &nominal), Some(Mode::Flare));
+    for degraded in [&no_altimeter as &dyn Fn(&mut SequencerInput), &no_imu] {
+        assert_eq!(at(DEGRADED_FLARE_LEAD_S + 0.05, degraded), None);
+        assert_eq!(
+            at(DEGRADED_FLARE_LEAD_S - 0.05, degraded),
+            Some(Mode::Flare)
+        );
+    }
 }
 
 #[test]
