@@ -3,7 +3,7 @@
 //! crosswind and an articulated hub shows attitude motion.
 
 use tests::{
-    column_values, fresh_dir, read_summary, read_telemetry, run_sim, scenario, scenario_text,
+    column_values, fresh_dir, read_summary, read_telemetry, run_sim_ok, scenario, scenario_text,
     write_scenario,
 };
 
@@ -24,18 +24,13 @@ fn max_attitude_deg(out: &std::path::Path, from_s: f64, to_s: f64) -> (f64, f64)
 }
 
 fn run_closed_loop(path: &std::path::Path, out: &std::path::Path) {
-    let result = run_sim(&[
+    run_sim_ok(&[
         "run",
         path.to_str().unwrap(),
         "--quiet",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
     assert_eq!(read_summary(out)["outcome"], "landed");
 }
 
