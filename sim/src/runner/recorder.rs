@@ -81,6 +81,9 @@ pub struct FilesRecorder {
 }
 
 /// One output of the run, as plain values, on its way to the writer thread.
+// Unboxed on purpose: a box would be one allocation per row on the plant
+// thread; the queue's slots are allocated once.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug)]
 enum Queued {
     Telemetry(TelemetryRow),
@@ -96,7 +99,7 @@ enum WriterState {
         queue: SyncSender<Queued>,
         writer: JoinHandle<Result<Sinks, TelemetryError>>,
     },
-    Joined(Sinks),
+    Joined(Box<Sinks>),
     Failed,
 }
 
@@ -241,7 +244,7 @@ impl FilesRecorder {
                 path: self.dir.clone(),
                 source: std::io::Error::other("the recorder's writer thread panicked"),
             })??;
-            self.state = WriterState::Joined(sinks);
+            self.state = WriterState::Joined(Box::new(sinks));
         }
         match &mut self.state {
             WriterState::Joined(sinks) => Ok(sinks),
