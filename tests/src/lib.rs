@@ -90,19 +90,25 @@ pub fn run_sim_ok(args: &[&str]) -> Output {
     output
 }
 
-/// Runs `sim run SCENARIO --fsw none --quiet --out OUT EXTRA...` and asserts success.
-pub fn run_scenario(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+/// Runs `sim run SCENARIO --quiet --out OUT EXTRA...` (closed loop with the
+/// scenario's own FSW unless EXTRA says otherwise) and asserts success.
+pub fn run_closed_loop_ok(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
     let mut args = vec![
         "run",
         scenario.to_str().expect("UTF-8 scenario path"),
-        "--fsw",
-        "none",
         "--quiet",
         "--out",
         out.to_str().expect("UTF-8 output path"),
     ];
     args.extend_from_slice(extra);
     run_sim_ok(&args)
+}
+
+/// Runs `sim run SCENARIO --quiet --out OUT --fsw none EXTRA...` and asserts success.
+pub fn run_scenario(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut open_loop = vec!["--fsw", "none"];
+    open_loop.extend_from_slice(extra);
+    run_closed_loop_ok(scenario, out, &open_loop)
 }
 
 /// Text of a shipped scenario (`baseline` -> contents of `scenarios/baseline.toml`).

@@ -4,7 +4,7 @@
 //! that reports it, what the FSW estimated and commanded, and the touchdown.
 
 use std::path::PathBuf;
-use tests::{fresh_dir, read_summary, run_sim_ok, scenario_text};
+use tests::{fresh_dir, read_summary, run_closed_loop_ok, scenario_text};
 
 /// The baseline with one `[[faults]]` entry (`body`: its target, kind and
 /// parameters) from 5 s into AUTOROTATION; returns the output folder.
@@ -16,13 +16,7 @@ fn run_with_fault(tag: &str, body: &str) -> PathBuf {
         scenario_text("baseline")
     );
     std::fs::write(&path, text).unwrap();
-    run_sim_ok(&[
-        "run",
-        path.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    run_closed_loop_ok(&path, &out, &[]);
     out
 }
 

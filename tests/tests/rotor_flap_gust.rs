@@ -3,8 +3,8 @@
 //! crosswind and an articulated hub shows attitude motion.
 
 use tests::{
-    column_values, fresh_dir, read_summary, read_telemetry, run_sim_ok, scenario, scenario_text,
-    write_scenario,
+    column_values, fresh_dir, read_summary, read_telemetry, run_closed_loop_ok, scenario,
+    scenario_text, write_scenario,
 };
 
 /// Largest |roll| and |pitch|, deg, over the rows with `from_s <= t < to_s`.
@@ -24,13 +24,7 @@ fn max_attitude_deg(out: &std::path::Path, from_s: f64, to_s: f64) -> (f64, f64)
 }
 
 fn run_closed_loop(path: &std::path::Path, out: &std::path::Path) {
-    run_sim_ok(&[
-        "run",
-        path.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    run_closed_loop_ok(path, out, &[]);
     assert_eq!(read_summary(out)["outcome"], "landed");
 }
 
